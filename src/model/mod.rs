@@ -1,0 +1,1 @@
+//! The relief valve physics (spec §1–4).

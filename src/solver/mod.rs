@@ -1,0 +1,1 @@
+//! Embedded Runge–Kutta steppers with dense output.
