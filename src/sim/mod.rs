@@ -1,1 +1,11 @@
-//! The hybrid simulator.
+//! The hybrid simulator: flight and stick, impacts, release and the chatter bypass, located on
+//! the dense output of an embedded Runge–Kutta method. Generic over [`HybridModel`], so the
+//! analytic bouncing ball runs through the same event loop as the valve.
+
+pub mod events;
+pub mod hybrid_model;
+pub mod simulator;
+
+pub use events::{ChatterEnd, Event, EventKind, ImpactPolicy, Mode};
+pub use hybrid_model::HybridModel;
+pub use simulator::{Counts, Observer, SimError, SimOptions, Simulator};

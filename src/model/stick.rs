@@ -1,0 +1,27 @@
+//! Stick: the plug resting on the seat after complete chatter (spec §2).
+//!
+//! `y1 = y2 = 0`, `y3' = β·q`; release when the free acceleration `a = y3 − δ` turns positive,
+//! i.e. when the pressure rises through δ; flight resumes from `(0, 0, δ)`.
+
+use super::{State, ValveParams, flight};
+
+/// The stick vector field `(0, 0, β·q)`.
+pub fn stick_field(p: &ValveParams) -> State<3> {
+    State::<3>::new(0.0, 0.0, p.beta * p.q)
+}
+
+/// The state entering stick from `y`: on the seat, at rest, with the same pressure.
+pub fn stick_state(y: &State<3>) -> State<3> {
+    State::<3>::new(0.0, 0.0, y[2])
+}
+
+/// The release indicator: the acceleration the plug would have if free; release when it rises
+/// through zero.
+pub fn release_indicator(p: &ValveParams, y: &State<3>) -> f64 {
+    flight::acceleration(p, &stick_state(y))
+}
+
+/// The state at release, `(0, 0, δ)`: the pressure is exactly δ when the indicator crosses zero.
+pub fn release_state(p: &ValveParams) -> State<3> {
+    State::<3>::new(0.0, 0.0, p.delta)
+}

@@ -1,0 +1,336 @@
+//! The event loop: integrate the current mode, locate the next event on the dense output,
+//! apply it, restart.
+
+use serde::{Deserialize, Serialize};
+
+use super::events::{self, Event, ImpactPolicy, Mode, Transition};
+use super::HybridModel;
+use crate::model::{DomainError, LIFT, State, VELOCITY};
+use crate::solver::{self, Integrator, Method, OdeSystem, SolverError, Tolerances};
+
+/// Numerical and event options of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct SimOptions {
+    pub method: Method,
+    pub tolerances: Tolerances,
+    pub impacts: ImpactPolicy,
+}
+
+/// Counters of what a run did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Counts {
+    pub impacts: u64,
+    pub bypasses: u64,
+    pub settles: u64,
+    pub releases: u64,
+    pub steps: u64,
+    pub rejected_steps: u64,
+    pub evaluations: u64,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    #[error("at t = {time}: {source}")]
+    Domain { time: f64, source: DomainError },
+    #[error(transparent)]
+    Solver(#[from] SolverError),
+    #[error("invalid tolerances: {0}")]
+    Tolerances(SolverError),
+    #[error("target time {target} is not a finite time at or after the current time {time}")]
+    BadTarget { target: f64, time: f64 },
+    #[error("sample interval {0} is not a positive finite number")]
+    BadInterval(f64),
+}
+
+/// Receives what a run produces. Both methods default to doing nothing.
+pub trait Observer<const N: usize> {
+    fn on_event(&mut self, _event: &Event<N>) {}
+    fn on_sample(&mut self, _time: f64, _state: &State<N>, _mode: Mode) {}
+}
+
+impl<const N: usize> Observer<N> for () {}
+
+impl<const N: usize> Observer<N> for Vec<Event<N>> {
+    fn on_event(&mut self, event: &Event<N>) {
+        self.push(*event);
+    }
+}
+
+/// The vector field of one mode, as the integrator sees it.
+struct ModeField<'a, M> {
+    model: &'a M,
+    mode: Mode,
+}
+
+impl<M: HybridModel<N>, const N: usize> OdeSystem<N> for ModeField<'_, M> {
+    fn rhs(&self, _t: f64, y: &State<N>) -> State<N> {
+        match self.mode {
+            Mode::Flight => self.model.flight_field(y),
+            Mode::Stick => self.model.stick_field(y),
+        }
+    }
+}
+
+/// Output times `origin + k·dt` (computed by multiplication, so they do not drift).
+struct SampleGrid {
+    origin: f64,
+    dt: f64,
+    next: u64,
+}
+
+impl SampleGrid {
+    fn time(&self) -> f64 {
+        self.origin + self.next as f64 * self.dt
+    }
+}
+
+/// A hybrid simulation in progress. Clone it to branch a run; serialize it to store one.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(bound(serialize = "M: Serialize", deserialize = "M: Deserialize<'de>"))]
+pub struct Simulator<M, const N: usize> {
+    model: M,
+    options: SimOptions,
+    mode: Mode,
+    integrator: Integrator<N>,
+    /// The integrator must be restarted (start, event, or changed model) before the next step.
+    stale: bool,
+    time: f64,
+    state: State<N>,
+    counts: Counts,
+}
+
+impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
+    /// A run from `state` at `time`, in the mode the state implies.
+    pub fn new(model: M, time: f64, state: State<N>, options: SimOptions) -> Result<Self, SimError> {
+        options.tolerances.validate().map_err(SimError::Tolerances)?;
+        model.check_state(&state).map_err(|source| SimError::Domain { time, source })?;
+        if !time.is_finite() {
+            return Err(SimError::BadTarget { target: time, time });
+        }
+        let mode = events::initial_mode(&model, &state);
+        Ok(Self {
+            integrator: Integrator::new(options.method, options.tolerances),
+            model,
+            options,
+            mode,
+            stale: true,
+            time,
+            state,
+            counts: Counts::default(),
+        })
+    }
+
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    /// Replaces the model (for example a new pump flow); the run continues from the current state.
+    pub fn set_model(&mut self, model: M) {
+        self.model = model;
+        self.stale = true;
+    }
+
+    pub fn options(&self) -> &SimOptions {
+        &self.options
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn state(&self) -> &State<N> {
+        &self.state
+    }
+
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    pub fn counts(&self) -> Counts {
+        let stats = self.integrator.stats();
+        Counts {
+            steps: stats.steps,
+            rejected_steps: stats.rejected,
+            evaluations: stats.evaluations,
+            ..self.counts
+        }
+    }
+
+    /// Advances to `target`, reporting every event to `observer`.
+    pub fn advance_to<O: Observer<N>>(&mut self, target: f64, observer: &mut O) -> Result<(), SimError> {
+        self.run(target, None, observer)
+    }
+
+    /// Advances to `target`, also reporting samples at `time() + k·dt` (the first at `time()`).
+    pub fn advance_sampled<O: Observer<N>>(
+        &mut self,
+        target: f64,
+        dt: f64,
+        observer: &mut O,
+    ) -> Result<(), SimError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(SimError::BadInterval(dt));
+        }
+        observer.on_sample(self.time, &self.state, self.mode);
+        let grid = SampleGrid { origin: self.time, dt, next: 1 };
+        self.run(target, Some(grid), observer)
+    }
+
+    fn run<O: Observer<N>>(
+        &mut self,
+        target: f64,
+        mut grid: Option<SampleGrid>,
+        observer: &mut O,
+    ) -> Result<(), SimError> {
+        if !(target.is_finite() && target >= self.time) {
+            return Err(SimError::BadTarget { target, time: self.time });
+        }
+        if self.mode == Mode::Flight && self.state[LIFT] == 0.0 && self.state[VELOCITY] < 0.0 {
+            // Started (or left) on the seat moving into it: the impact is now.
+            let transition = events::resolve_impact(&self.model, &self.options.impacts, self.time, &self.state);
+            self.apply(transition, observer)?;
+        }
+        while self.time < target {
+            if self.stale {
+                self.restart();
+            }
+            let field = ModeField { model: &self.model, mode: self.mode };
+            self.integrator.step(&field, target)?;
+            let located = match self.mode {
+                Mode::Flight => self.locate_impact(),
+                Mode::Stick => self.locate_release(),
+            };
+            let segment_end = located.unwrap_or(self.integrator.t());
+            if let Some(grid) = grid.as_mut() {
+                self.emit_samples(grid, segment_end, observer);
+            }
+            match located {
+                None => {
+                    self.time = self.integrator.t();
+                    self.state = *self.integrator.y();
+                    self.check_state()?;
+                }
+                Some(t_event) => {
+                    let field = ModeField { model: &self.model, mode: self.mode };
+                    self.integrator.prepare_dense(&field);
+                    let y_event = self.integrator.dense(t_event);
+                    self.integrator.truncate(t_event, y_event);
+                    self.time = t_event;
+                    self.state = y_event;
+                    let transition = match self.mode {
+                        Mode::Flight => {
+                            events::resolve_impact(&self.model, &self.options.impacts, t_event, &y_event)
+                        }
+                        Mode::Stick => events::resolve_release(&self.model, t_event, &y_event),
+                    };
+                    self.apply(transition, observer)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Takes a transition: new mode and state, counters, and (for stick) an immediate release
+    /// if the plug is not held on the seat.
+    fn apply<O: Observer<N>>(&mut self, transition: Transition<N>, observer: &mut O) -> Result<(), SimError> {
+        let event = transition.event;
+        match event.kind {
+            events::EventKind::Impact => self.counts.impacts += 1,
+            events::EventKind::Bypass => self.counts.bypasses += 1,
+            events::EventKind::Settle => self.counts.settles += 1,
+            events::EventKind::Release => self.counts.releases += 1,
+        }
+        self.mode = transition.mode;
+        self.state = event.after;
+        self.stale = true;
+        observer.on_event(&event);
+        self.check_state()?;
+        if self.mode == Mode::Stick && self.model.release_indicator(&self.state) > 0.0 {
+            let release = events::resolve_release(&self.model, self.time, &self.state);
+            return self.apply(release, observer);
+        }
+        Ok(())
+    }
+
+    /// Restarts the integrator at the current point, with the error weights of the mode: late in
+    /// a chatter sequence the lift and velocity are measured relative to the last outgoing speed
+    /// (spec §5), and the first step is kept within the predicted flight.
+    fn restart(&mut self) {
+        let mut weights = State::<N>::repeat(1.0);
+        let speed = self.state[VELOCITY].abs();
+        if self.mode == Mode::Flight && self.state[LIFT] == 0.0 && speed > 0.0 {
+            let scale = speed.min(1.0);
+            weights[LIFT] = scale;
+            weights[VELOCITY] = scale;
+            let a = self.model.acceleration(&self.state);
+            if a < 0.0 {
+                // The flight lasts about 2·v/|a|: two steps at least, so its dense output is
+                // accurate on the flight's own scale.
+                self.integrator.limit_next_step(speed / -a);
+            }
+        }
+        self.integrator.set_atol_weights(weights);
+        let field = ModeField { model: &self.model, mode: self.mode };
+        self.integrator.restart(&field, self.time, self.state);
+        self.stale = false;
+    }
+
+    fn check_state(&self) -> Result<(), SimError> {
+        self.model
+            .check_state(&self.state)
+            .map_err(|source| SimError::Domain { time: self.time, source })
+    }
+
+    /// The first impact in the last step, if any: the lift crossing zero downwards.
+    fn locate_impact(&mut self) -> Option<f64> {
+        let (t0, t1) = (self.integrator.t_prev(), self.integrator.t());
+        let (y0, y1) = (*self.integrator.y_prev(), *self.integrator.y());
+        let trough = y0[VELOCITY] < 0.0 && y1[VELOCITY] > 0.0;
+        if y1[LIFT] > 0.0 && !trough {
+            return None;
+        }
+        let field = ModeField { model: &self.model, mode: self.mode };
+        self.integrator.prepare_dense(&field);
+        let integ = &self.integrator;
+        let velocity = |t: f64| integ.dense_component(VELOCITY, t);
+        let lift = |t: f64| integ.dense_component(LIFT, t);
+        // The part of the step in which the lift falls: after an apex, before a trough.
+        let (a, b) = if y0[VELOCITY] > 0.0 && y1[VELOCITY] < 0.0 {
+            (solver::root::find_root(velocity, t0, t1)?.root, t1)
+        } else if trough {
+            (t0, solver::root::find_root(velocity, t0, t1)?.root)
+        } else {
+            (t0, t1)
+        };
+        if !(lift(a) > 0.0 && lift(b) <= 0.0) {
+            return None;
+        }
+        Some(solver::root::find_root(lift, a, b)?.after)
+    }
+
+    /// The release in the last step, if any: the release indicator rising through zero.
+    fn locate_release(&mut self) -> Option<f64> {
+        let model = &self.model;
+        if model.release_indicator(self.integrator.y()) <= 0.0 {
+            return None;
+        }
+        let field = ModeField { model, mode: self.mode };
+        self.integrator.prepare_dense(&field);
+        let integ = &self.integrator;
+        let indicator = |t: f64| model.release_indicator(&integ.dense(t));
+        solver::root::find_root(indicator, integ.t_prev(), integ.t()).map(|r| r.after)
+    }
+
+    fn emit_samples<O: Observer<N>>(&mut self, grid: &mut SampleGrid, upto: f64, observer: &mut O) {
+        if grid.time() > upto {
+            return;
+        }
+        let field = ModeField { model: &self.model, mode: self.mode };
+        self.integrator.prepare_dense(&field);
+        while grid.time() <= upto {
+            let t = grid.time();
+            observer.on_sample(t, &self.integrator.dense(t), self.mode);
+            grid.next += 1;
+        }
+    }
+}
