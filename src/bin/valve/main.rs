@@ -1,0 +1,3 @@
+//! The `valve` command line tool.
+
+fn main() {}
