@@ -7,6 +7,7 @@
 //! - [`sim`]: the hybrid event loop (flight, stick, impacts, release, bypass), generic over
 //!   [`sim::HybridModel`].
 
+pub mod analysis;
 pub mod model;
 pub mod sim;
 pub mod solver;

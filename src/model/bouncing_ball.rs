@@ -41,7 +41,13 @@ impl HybridModel<2> for BouncingBall {
     }
 
     fn bypass(&self, y: &State<2>) -> bypass::BypassVerdict<2> {
-        bypass::decide(y, &self.flight_field(y), self.r, self.bypass_tolerance, |_| -self.gravity)
+        bypass::decide(
+            y,
+            &self.flight_field(y),
+            self.r,
+            self.bypass_tolerance,
+            |_| -self.gravity,
+        )
     }
 
     fn stick_state(&self, _y: &State<2>) -> State<2> {
@@ -60,7 +66,11 @@ impl HybridModel<2> for BouncingBall {
         if y[0] >= 0.0 && y.iter().all(|v| v.is_finite()) {
             Ok(())
         } else {
-            Err(DomainError { name: "height", value: y[0], domain: "height >= 0, finite" })
+            Err(DomainError {
+                name: "height",
+                value: y[0],
+                domain: "height >= 0, finite",
+            })
         }
     }
 }
@@ -71,7 +81,11 @@ mod tests {
 
     #[test]
     fn accumulation_time_matches_the_spec() {
-        let ball = BouncingBall { gravity: 9.8, r: 0.5, bypass_tolerance: 1e-6 };
+        let ball = BouncingBall {
+            gravity: 9.8,
+            r: 0.5,
+            bypass_tolerance: 1e-6,
+        };
         assert!((ball.accumulation_time(1.0) - 1.3552618543578767).abs() < 1e-15);
     }
 }

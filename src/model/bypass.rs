@@ -30,7 +30,9 @@ pub enum BypassVerdict<const N: usize> {
     /// `a(Q(y)) ≥ 0`: the plug would leave the seat before or at the end of chatter.
     WouldLeave,
     /// The acceleration changes too much over the rest of the sequence (test 2 of §4 fails).
-    NotConverged { difference: f64 },
+    NotConverged {
+        difference: f64,
+    },
 }
 
 /// `Δt* = (2r/a)·v/(1 − r)`.
@@ -75,7 +77,10 @@ pub fn decide<const N: usize>(
     if !(difference < eps) {
         return BypassVerdict::NotConverged { difference };
     }
-    BypassVerdict::Apply(Bypass { chatter_time: chatter_time(r, a_y, v), end_state })
+    BypassVerdict::Apply(Bypass {
+        chatter_time: chatter_time(r, a_y, v),
+        end_state,
+    })
 }
 
 #[cfg(test)]
@@ -96,16 +101,26 @@ mod tests {
         assert!((b.chatter_time - series).abs() < 1e-15);
         assert_eq!(b.end_state[VELOCITY], 0.0);
         let raw = bypass_map_raw(&y, &f, r, -g);
-        assert!(raw[VELOCITY].abs() < 1e-15, "Q₂ is zero algebraically: {}", raw[VELOCITY]);
+        assert!(
+            raw[VELOCITY].abs() < 1e-15,
+            "Q₂ is zero algebraically: {}",
+            raw[VELOCITY]
+        );
     }
 
     #[test]
     fn refuses_when_the_plug_would_leave_or_is_not_pushed_down() {
         let y = State::<3>::new(0.0, -0.1, 0.0);
         let f = State::<3>::new(-0.1, 0.5, 0.0);
-        assert_eq!(decide(&y, &f, 0.8, 1e-6, |_| 0.5), BypassVerdict::NotAccumulating);
+        assert_eq!(
+            decide(&y, &f, 0.8, 1e-6, |_| 0.5),
+            BypassVerdict::NotAccumulating
+        );
         let f = State::<3>::new(-0.1, -0.5, 0.0);
-        assert_eq!(decide(&y, &f, 0.8, 1e-6, |_| 0.1), BypassVerdict::WouldLeave);
+        assert_eq!(
+            decide(&y, &f, 0.8, 1e-6, |_| 0.1),
+            BypassVerdict::WouldLeave
+        );
         match decide(&y, &f, 0.8, 1e-6, |_| -0.4) {
             BypassVerdict::NotConverged { difference } => assert!(difference > 1e-6),
             other => panic!("expected NotConverged, got {other:?}"),

@@ -37,7 +37,13 @@ mod tests {
 
     #[test]
     fn field_matches_the_spec_at_a_sample_point() {
-        let p = ValveParams { kappa: 2.0, beta: 3.0, delta: 5.0, q: 0.5, ..Default::default() };
+        let p = ValveParams {
+            kappa: 2.0,
+            beta: 3.0,
+            delta: 5.0,
+            q: 0.5,
+            ..Default::default()
+        };
         let y = State::<3>::new(0.25, -0.5, 4.0);
         let f = flight_field(&p, &y);
         assert_eq!(f[0], -0.5);

@@ -48,26 +48,62 @@ struct Domain {
     holds: fn(f64) -> bool,
 }
 
-const KAPPA: Domain = Domain { name: "kappa", text: "kappa >= 0", holds: |v| v >= 0.0 };
-const BETA: Domain = Domain { name: "beta", text: "beta > 0", holds: |v| v > 0.0 };
-const DELTA: Domain = Domain { name: "delta", text: "delta > 0", holds: |v| v > 0.0 };
-const Q: Domain = Domain { name: "q", text: "q >= 0", holds: |v| v >= 0.0 };
-const R: Domain = Domain { name: "r", text: "0 < r < 1", holds: |v| v > 0.0 && v < 1.0 };
+const KAPPA: Domain = Domain {
+    name: "kappa",
+    text: "kappa >= 0",
+    holds: |v| v >= 0.0,
+};
+const BETA: Domain = Domain {
+    name: "beta",
+    text: "beta > 0",
+    holds: |v| v > 0.0,
+};
+const DELTA: Domain = Domain {
+    name: "delta",
+    text: "delta > 0",
+    holds: |v| v > 0.0,
+};
+const Q: Domain = Domain {
+    name: "q",
+    text: "q >= 0",
+    holds: |v| v >= 0.0,
+};
+const R: Domain = Domain {
+    name: "r",
+    text: "0 < r < 1",
+    holds: |v| v > 0.0 && v < 1.0,
+};
 const EPS: Domain = Domain {
     name: "bypass_tolerance",
     text: "bypass_tolerance > 0",
     holds: |v| v > 0.0,
 };
-const LIFT: Domain = Domain { name: "lift", text: "lift >= 0", holds: |v| v >= 0.0 };
-const VELOCITY: Domain = Domain { name: "velocity", text: "finite", holds: |_| true };
-const PRESSURE: Domain = Domain { name: "pressure", text: "pressure >= 0", holds: |v| v >= 0.0 };
+const LIFT: Domain = Domain {
+    name: "lift",
+    text: "lift >= 0",
+    holds: |v| v >= 0.0,
+};
+const VELOCITY: Domain = Domain {
+    name: "velocity",
+    text: "finite",
+    holds: |_| true,
+};
+const PRESSURE: Domain = Domain {
+    name: "pressure",
+    text: "pressure >= 0",
+    holds: |v| v >= 0.0,
+};
 
 impl Domain {
     fn check(&self, value: f64) -> Result<(), DomainError> {
         if value.is_finite() && (self.holds)(value) {
             Ok(())
         } else {
-            Err(DomainError { name: self.name, value, domain: self.text })
+            Err(DomainError {
+                name: self.name,
+                value,
+                domain: self.text,
+            })
         }
     }
 }
@@ -134,8 +170,17 @@ mod tests {
     #[test]
     fn states_outside_the_domain_are_refused() {
         assert!(validate_state(&[0.0, 0.0, 10.0]).is_ok());
-        assert_eq!(validate_state(&[-1e-9, 0.0, 10.0]).unwrap_err().name, "lift");
-        assert_eq!(validate_state(&[0.0, f64::NAN, 10.0]).unwrap_err().name, "velocity");
-        assert_eq!(validate_state(&[0.0, 0.0, -1.0]).unwrap_err().name, "pressure");
+        assert_eq!(
+            validate_state(&[-1e-9, 0.0, 10.0]).unwrap_err().name,
+            "lift"
+        );
+        assert_eq!(
+            validate_state(&[0.0, f64::NAN, 10.0]).unwrap_err().name,
+            "velocity"
+        );
+        assert_eq!(
+            validate_state(&[0.0, 0.0, -1.0]).unwrap_err().name,
+            "pressure"
+        );
     }
 }

@@ -82,7 +82,10 @@ pub struct ImpactPolicy {
 
 impl Default for ImpactPolicy {
     fn default() -> Self {
-        Self { bypass: true, settle_speed: 1e-12 }
+        Self {
+            bypass: true,
+            settle_speed: 1e-12,
+        }
     }
 }
 
@@ -104,20 +107,38 @@ pub fn resolve_impact<M: HybridModel<N>, const N: usize>(
     before[LIFT] = 0.0;
     // A grazing contact located a rounding error past the lowest point: nothing to reverse.
     before[VELOCITY] = before[VELOCITY].min(0.0);
-    let event = |kind, after, chatter_end| Event { time, kind, before, after, chatter_end };
+    let event = |kind, after, chatter_end| Event {
+        time,
+        kind,
+        before,
+        after,
+        chatter_end,
+    };
     if policy.bypass {
         if let BypassVerdict::Apply(b) = model.bypass(&before) {
-            let end = ChatterEnd { time: time + b.chatter_time, state: b.end_state };
+            let end = ChatterEnd {
+                time: time + b.chatter_time,
+                state: b.end_state,
+            };
             let after = model.stick_state(&before);
-            return Transition { event: event(EventKind::Bypass, after, Some(end)), mode: Mode::Stick };
+            return Transition {
+                event: event(EventKind::Bypass, after, Some(end)),
+                mode: Mode::Stick,
+            };
         }
     }
     if before[VELOCITY].abs() < policy.settle_speed && model.acceleration(&before) < 0.0 {
         let after = model.stick_state(&before);
-        return Transition { event: event(EventKind::Settle, after, None), mode: Mode::Stick };
+        return Transition {
+            event: event(EventKind::Settle, after, None),
+            mode: Mode::Stick,
+        };
     }
     let after = model.impact(&before);
-    Transition { event: event(EventKind::Impact, after, None), mode: Mode::Flight }
+    Transition {
+        event: event(EventKind::Impact, after, None),
+        mode: Mode::Flight,
+    }
 }
 
 /// Resolves a release at the stick state `y`.
@@ -133,7 +154,10 @@ pub fn resolve_release<M: HybridModel<N>, const N: usize>(
         after: model.release_state(y),
         chatter_end: None,
     };
-    Transition { event, mode: Mode::Flight }
+    Transition {
+        event,
+        mode: Mode::Flight,
+    }
 }
 
 /// The mode a state starts in: at rest on the seat and pushed onto it means stick.

@@ -3,17 +3,32 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::events::{self, Event, ImpactPolicy, Mode, Transition};
 use super::HybridModel;
+use super::events::{self, Event, ImpactPolicy, Mode, Transition};
 use crate::model::{DomainError, LIFT, State, VELOCITY};
-use crate::solver::{self, Integrator, Method, OdeSystem, SolverError, Tolerances};
+use crate::solver::root::{self, Root, RootError, RootOptions};
+use crate::solver::{Integrator, Method, OdeSystem, SolverError, Tolerances};
 
 /// Numerical and event options of a run.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SimOptions {
     pub method: Method,
     pub tolerances: Tolerances,
     pub impacts: ImpactPolicy,
+    /// The longest step the integrator may take (it integrates through output times, so this
+    /// is what keeps a step in stick from growing without bound).
+    pub max_step: f64,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        Self {
+            method: Method::default(),
+            tolerances: Tolerances::default(),
+            impacts: ImpactPolicy::default(),
+            max_step: 1.0,
+        }
+    }
 }
 
 /// Counters of what a run did.
@@ -40,6 +55,8 @@ pub enum SimError {
     BadTarget { target: f64, time: f64 },
     #[error("sample interval {0} is not a positive finite number")]
     BadInterval(f64),
+    #[error("maximum step {0} is not a positive finite number")]
+    BadMaxStep(f64),
 }
 
 /// Receives what a run produces. Both methods default to doing nothing.
@@ -84,6 +101,12 @@ impl SampleGrid {
     }
 }
 
+/// An accepted step not yet used up, with the first event located in it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Pending {
+    event: Option<f64>,
+}
+
 /// A hybrid simulation in progress. Clone it to branch a run; serialize it to store one.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(bound(serialize = "M: Serialize", deserialize = "M: Deserialize<'de>"))]
@@ -94,6 +117,8 @@ pub struct Simulator<M, const N: usize> {
     integrator: Integrator<N>,
     /// The integrator must be restarted (start, event, or changed model) before the next step.
     stale: bool,
+    /// The integrator's last step reaches past `time`: the rest of it is still to be used.
+    pending: Option<Pending>,
     time: f64,
     state: State<N>,
     counts: Counts,
@@ -101,9 +126,22 @@ pub struct Simulator<M, const N: usize> {
 
 impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
     /// A run from `state` at `time`, in the mode the state implies.
-    pub fn new(model: M, time: f64, state: State<N>, options: SimOptions) -> Result<Self, SimError> {
-        options.tolerances.validate().map_err(SimError::Tolerances)?;
-        model.check_state(&state).map_err(|source| SimError::Domain { time, source })?;
+    pub fn new(
+        model: M,
+        time: f64,
+        state: State<N>,
+        options: SimOptions,
+    ) -> Result<Self, SimError> {
+        options
+            .tolerances
+            .validate()
+            .map_err(SimError::Tolerances)?;
+        if !(options.max_step.is_finite() && options.max_step > 0.0) {
+            return Err(SimError::BadMaxStep(options.max_step));
+        }
+        model
+            .check_state(&state)
+            .map_err(|source| SimError::Domain { time, source })?;
         if !time.is_finite() {
             return Err(SimError::BadTarget { target: time, time });
         }
@@ -114,6 +152,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             options,
             mode,
             stale: true,
+            pending: None,
             time,
             state,
             counts: Counts::default(),
@@ -124,10 +163,18 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         &self.model
     }
 
-    /// Replaces the model (for example a new pump flow); the run continues from the current state.
-    pub fn set_model(&mut self, model: M) {
-        self.model = model;
-        self.stale = true;
+    /// Replaces the model (for example a new pump flow); the run continues from the current
+    /// state. Setting an equal model changes nothing, so a master that sets an unchanged input
+    /// every step gets the same run as one that does not.
+    pub fn set_model(&mut self, model: M)
+    where
+        M: PartialEq,
+    {
+        if model != self.model {
+            self.model = model;
+            self.pending = None;
+            self.stale = true;
+        }
     }
 
     pub fn options(&self) -> &SimOptions {
@@ -157,7 +204,11 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
     }
 
     /// Advances to `target`, reporting every event to `observer`.
-    pub fn advance_to<O: Observer<N>>(&mut self, target: f64, observer: &mut O) -> Result<(), SimError> {
+    pub fn advance_to<O: Observer<N>>(
+        &mut self,
+        target: f64,
+        observer: &mut O,
+    ) -> Result<(), SimError> {
         self.run(target, None, observer)
     }
 
@@ -172,7 +223,11 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             return Err(SimError::BadInterval(dt));
         }
         observer.on_sample(self.time, &self.state, self.mode);
-        let grid = SampleGrid { origin: self.time, dt, next: 1 };
+        let grid = SampleGrid {
+            origin: self.time,
+            dt,
+            next: 1,
+        };
         self.run(target, Some(grid), observer)
     }
 
@@ -183,27 +238,58 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         observer: &mut O,
     ) -> Result<(), SimError> {
         if !(target.is_finite() && target >= self.time) {
-            return Err(SimError::BadTarget { target, time: self.time });
+            return Err(SimError::BadTarget {
+                target,
+                time: self.time,
+            });
         }
         if self.mode == Mode::Flight && self.state[LIFT] == 0.0 && self.state[VELOCITY] < 0.0 {
             // Started (or left) on the seat moving into it: the impact is now.
-            let transition = events::resolve_impact(&self.model, &self.options.impacts, self.time, &self.state);
+            let transition =
+                events::resolve_impact(&self.model, &self.options.impacts, self.time, &self.state);
             self.apply(transition, observer)?;
         }
-        while self.time < target {
-            if self.stale {
-                self.restart();
+        loop {
+            if self.pending.is_none() {
+                if self.time >= target {
+                    break;
+                }
+                if self.stale {
+                    self.restart();
+                }
+                let field = ModeField {
+                    model: &self.model,
+                    mode: self.mode,
+                };
+                let horizon = self.integrator.t() + self.options.max_step;
+                self.integrator.step(&field, horizon)?;
+                let located = match self.mode {
+                    Mode::Flight => self.locate_impact(),
+                    Mode::Stick => self.locate_release(),
+                };
+                self.pending = Some(Pending { event: located });
             }
-            let field = ModeField { model: &self.model, mode: self.mode };
-            self.integrator.step(&field, target)?;
-            let located = match self.mode {
-                Mode::Flight => self.locate_impact(),
-                Mode::Stick => self.locate_release(),
+            let Some(Pending { event: located }) = self.pending else {
+                break;
             };
             let segment_end = located.unwrap_or(self.integrator.t());
+            if segment_end > target {
+                // The step reaches past the target: report the state there and keep the rest of
+                // the step for the next call, so cutting a run into pieces does not change it.
+                if let Some(grid) = grid.as_mut() {
+                    self.emit_samples(grid, target, observer);
+                }
+                if target > self.time {
+                    self.state = self.dense_at(target);
+                    self.time = target;
+                    self.check_state()?;
+                }
+                break;
+            }
             if let Some(grid) = grid.as_mut() {
                 self.emit_samples(grid, segment_end, observer);
             }
+            self.pending = None;
             match located {
                 None => {
                     self.time = self.integrator.t();
@@ -211,16 +297,17 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
                     self.check_state()?;
                 }
                 Some(t_event) => {
-                    let field = ModeField { model: &self.model, mode: self.mode };
-                    self.integrator.prepare_dense(&field);
-                    let y_event = self.integrator.dense(t_event);
+                    let y_event = self.dense_at(t_event);
                     self.integrator.truncate(t_event, y_event);
                     self.time = t_event;
                     self.state = y_event;
                     let transition = match self.mode {
-                        Mode::Flight => {
-                            events::resolve_impact(&self.model, &self.options.impacts, t_event, &y_event)
-                        }
+                        Mode::Flight => events::resolve_impact(
+                            &self.model,
+                            &self.options.impacts,
+                            t_event,
+                            &y_event,
+                        ),
                         Mode::Stick => events::resolve_release(&self.model, t_event, &y_event),
                     };
                     self.apply(transition, observer)?;
@@ -230,15 +317,33 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         Ok(())
     }
 
+    /// The dense output of the current step at `t`.
+    fn dense_at(&mut self, t: f64) -> State<N> {
+        let field = ModeField {
+            model: &self.model,
+            mode: self.mode,
+        };
+        self.integrator.prepare_dense(&field);
+        self.integrator.dense(t)
+    }
+
     /// Takes a transition: new mode and state, counters, and (for stick) an immediate release
     /// if the plug is not held on the seat.
-    fn apply<O: Observer<N>>(&mut self, transition: Transition<N>, observer: &mut O) -> Result<(), SimError> {
+    fn apply<O: Observer<N>>(
+        &mut self,
+        transition: Transition<N>,
+        observer: &mut O,
+    ) -> Result<(), SimError> {
         let event = transition.event;
         match event.kind {
             events::EventKind::Impact => self.counts.impacts += 1,
             events::EventKind::Bypass => self.counts.bypasses += 1,
             events::EventKind::Settle => self.counts.settles += 1,
             events::EventKind::Release => self.counts.releases += 1,
+        }
+        if transition.mode != self.mode {
+            // The last step size says nothing about the new mode's field.
+            self.integrator.reset_step_size();
         }
         self.mode = transition.mode;
         self.state = event.after;
@@ -270,7 +375,10 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             }
         }
         self.integrator.set_atol_weights(weights);
-        let field = ModeField { model: &self.model, mode: self.mode };
+        let field = ModeField {
+            model: &self.model,
+            mode: self.mode,
+        };
         self.integrator.restart(&field, self.time, self.state);
         self.stale = false;
     }
@@ -278,7 +386,10 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
     fn check_state(&self) -> Result<(), SimError> {
         self.model
             .check_state(&self.state)
-            .map_err(|source| SimError::Domain { time: self.time, source })
+            .map_err(|source| SimError::Domain {
+                time: self.time,
+                source,
+            })
     }
 
     /// The first impact in the last step, if any: the lift crossing zero downwards.
@@ -289,23 +400,26 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         if y1[LIFT] > 0.0 && !trough {
             return None;
         }
-        let field = ModeField { model: &self.model, mode: self.mode };
+        let field = ModeField {
+            model: &self.model,
+            mode: self.mode,
+        };
         self.integrator.prepare_dense(&field);
         let integ = &self.integrator;
         let velocity = |t: f64| integ.dense_component(VELOCITY, t);
         let lift = |t: f64| integ.dense_component(LIFT, t);
         // The part of the step in which the lift falls: after an apex, before a trough.
         let (a, b) = if y0[VELOCITY] > 0.0 && y1[VELOCITY] < 0.0 {
-            (solver::root::find_root(velocity, t0, t1)?.root, t1)
+            (crossing(velocity, t0, t1)?.after, t1)
         } else if trough {
-            (t0, solver::root::find_root(velocity, t0, t1)?.root)
+            (t0, crossing(velocity, t0, t1)?.before)
         } else {
             (t0, t1)
         };
         if !(lift(a) > 0.0 && lift(b) <= 0.0) {
             return None;
         }
-        Some(solver::root::find_root(lift, a, b)?.after)
+        Some(crossing(lift, a, b)?.after)
     }
 
     /// The release in the last step, if any: the release indicator rising through zero.
@@ -314,23 +428,40 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         if model.release_indicator(self.integrator.y()) <= 0.0 {
             return None;
         }
-        let field = ModeField { model, mode: self.mode };
+        let field = ModeField {
+            model,
+            mode: self.mode,
+        };
         self.integrator.prepare_dense(&field);
         let integ = &self.integrator;
         let indicator = |t: f64| model.release_indicator(&integ.dense(t));
-        solver::root::find_root(indicator, integ.t_prev(), integ.t()).map(|r| r.after)
+        crossing(indicator, integ.t_prev(), integ.t()).map(|r| r.after)
     }
 
     fn emit_samples<O: Observer<N>>(&mut self, grid: &mut SampleGrid, upto: f64, observer: &mut O) {
         if grid.time() > upto {
             return;
         }
-        let field = ModeField { model: &self.model, mode: self.mode };
+        let field = ModeField {
+            model: &self.model,
+            mode: self.mode,
+        };
         self.integrator.prepare_dense(&field);
         while grid.time() <= upto {
             let t = grid.time();
             observer.on_sample(t, &self.integrator.dense(t), self.mode);
             grid.next += 1;
         }
+    }
+}
+
+/// The sign change of `f` on `[a, b]`, located to adjacent doubles; `None` if there is none.
+fn crossing(mut f: impl FnMut(f64) -> f64, a: f64, b: f64) -> Option<Root> {
+    let (fa, fb) = (f(a), f(b));
+    match root::find_root(f, a, b, fa, fb, RootOptions::default()) {
+        Ok(found) => Some(found),
+        // The bracket found so far is still a valid one, only wider than asked.
+        Err(RootError::MaxIterations { best }) => Some(best),
+        Err(_) => None,
     }
 }

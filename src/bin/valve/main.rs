@@ -1,3 +1,43 @@
-//! The `valve` command line tool.
+//! The `valve` command line tool: argument parsing and output formats only; the work is done
+//! by the library.
 
-fn main() {}
+mod bench;
+mod common;
+mod orbit;
+mod simulate;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "valve",
+    version,
+    about = "Simulate and analyse the chattering relief-valve model"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Simulate a trajectory: samples, events and a summary.
+    Simulate(simulate::SimulateArgs),
+    /// The complete-chatter periodic orbit from release to release, as JSON.
+    Orbit(orbit::OrbitArgs),
+    /// Throughput of the native simulator for both integrators.
+    Bench(bench::BenchArgs),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Simulate(args) => simulate::run(args),
+        Command::Orbit(args) => orbit::run(args),
+        Command::Bench(args) => bench::run(args),
+    };
+    if let Err(common::CliError(message)) = result {
+        eprintln!("valve: error: {}", message.replace('\n', " "));
+        std::process::exit(2);
+    }
+}
