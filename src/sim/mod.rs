@@ -8,4 +8,4 @@ pub mod simulator;
 
 pub use events::{ChatterEnd, Event, EventKind, ImpactPolicy, Mode};
 pub use hybrid_model::HybridModel;
-pub use simulator::{Counts, Observer, SimError, SimOptions, Simulator};
+pub use simulator::{Counts, Crossing, Observer, Section, SimError, SimOptions, Simulator};

@@ -18,6 +18,35 @@ pub struct SimOptions {
     /// The longest step the integrator may take (it integrates through output times, so this
     /// is what keeps a step in stick from growing without bound).
     pub max_step: f64,
+    /// A Poincaré section whose crossings are located and reported to
+    /// [`Observer::on_section`]; it does not change the trajectory.
+    pub section: Option<Section>,
+}
+
+/// The direction in which a section is crossed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Crossing {
+    Rising,
+    Falling,
+}
+
+/// The section `y[component] = value`, crossed in one direction.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Section {
+    pub component: usize,
+    pub value: f64,
+    pub direction: Crossing,
+}
+
+impl Section {
+    /// Positive before the crossing, zero or negative after it.
+    fn distance<const N: usize>(&self, y: &State<N>) -> f64 {
+        let d = y[self.component] - self.value;
+        match self.direction {
+            Crossing::Falling => d,
+            Crossing::Rising => -d,
+        }
+    }
 }
 
 impl Default for SimOptions {
@@ -27,6 +56,7 @@ impl Default for SimOptions {
             tolerances: Tolerances::default(),
             impacts: ImpactPolicy::default(),
             max_step: 1.0,
+            section: None,
         }
     }
 }
@@ -57,12 +87,15 @@ pub enum SimError {
     BadInterval(f64),
     #[error("maximum step {0} is not a positive finite number")]
     BadMaxStep(f64),
+    #[error("section {0:?} is not a finite value of a state component")]
+    BadSection(Section),
 }
 
 /// Receives what a run produces. Both methods default to doing nothing.
 pub trait Observer<const N: usize> {
     fn on_event(&mut self, _event: &Event<N>) {}
     fn on_sample(&mut self, _time: f64, _state: &State<N>, _mode: Mode) {}
+    fn on_section(&mut self, _time: f64, _state: &State<N>, _mode: Mode) {}
 }
 
 impl<const N: usize> Observer<N> for () {}
@@ -138,6 +171,11 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             .map_err(SimError::Tolerances)?;
         if !(options.max_step.is_finite() && options.max_step > 0.0) {
             return Err(SimError::BadMaxStep(options.max_step));
+        }
+        if let Some(section) = options.section {
+            if section.component >= N || !section.value.is_finite() {
+                return Err(SimError::BadSection(section));
+            }
         }
         model
             .check_state(&state)
@@ -276,9 +314,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             if segment_end > target {
                 // The step reaches past the target: report the state there and keep the rest of
                 // the step for the next call, so cutting a run into pieces does not change it.
-                if let Some(grid) = grid.as_mut() {
-                    self.emit_samples(grid, target, observer);
-                }
+                self.observe(&mut grid, target, observer);
                 if target > self.time {
                     self.state = self.dense_at(target);
                     self.time = target;
@@ -286,9 +322,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
                 }
                 break;
             }
-            if let Some(grid) = grid.as_mut() {
-                self.emit_samples(grid, segment_end, observer);
-            }
+            self.observe(&mut grid, segment_end, observer);
             self.pending = None;
             match located {
                 None => {
@@ -317,13 +351,18 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         Ok(())
     }
 
-    /// The dense output of the current step at `t`.
-    fn dense_at(&mut self, t: f64) -> State<N> {
+    /// Makes the dense output of the current step available.
+    fn ensure_dense(&mut self) {
         let field = ModeField {
             model: &self.model,
             mode: self.mode,
         };
         self.integrator.prepare_dense(&field);
+    }
+
+    /// The dense output of the current step at `t`.
+    fn dense_at(&mut self, t: f64) -> State<N> {
+        self.ensure_dense();
         self.integrator.dense(t)
     }
 
@@ -400,11 +439,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         if y1[LIFT] > 0.0 && !trough {
             return None;
         }
-        let field = ModeField {
-            model: &self.model,
-            mode: self.mode,
-        };
-        self.integrator.prepare_dense(&field);
+        self.ensure_dense();
         let integ = &self.integrator;
         let velocity = |t: f64| integ.dense_component(VELOCITY, t);
         let lift = |t: f64| integ.dense_component(LIFT, t);
@@ -424,29 +459,50 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
 
     /// The release in the last step, if any: the release indicator rising through zero.
     fn locate_release(&mut self) -> Option<f64> {
-        let model = &self.model;
-        if model.release_indicator(self.integrator.y()) <= 0.0 {
+        if self.model.release_indicator(self.integrator.y()) <= 0.0 {
             return None;
         }
-        let field = ModeField {
-            model,
-            mode: self.mode,
-        };
-        self.integrator.prepare_dense(&field);
-        let integ = &self.integrator;
+        self.ensure_dense();
+        let (model, integ) = (&self.model, &self.integrator);
         let indicator = |t: f64| model.release_indicator(&integ.dense(t));
         crossing(indicator, integ.t_prev(), integ.t()).map(|r| r.after)
+    }
+
+    /// Reports samples and section crossings in `(time, upto]`, a piece of the current step.
+    fn observe<O: Observer<N>>(
+        &mut self,
+        grid: &mut Option<SampleGrid>,
+        upto: f64,
+        observer: &mut O,
+    ) {
+        if let Some(grid) = grid.as_mut() {
+            self.emit_samples(grid, upto, observer);
+        }
+        if let Some(section) = self.options.section {
+            self.detect_section(&section, upto, observer);
+        }
+    }
+
+    fn detect_section<O: Observer<N>>(&mut self, section: &Section, upto: f64, observer: &mut O) {
+        if !(upto > self.time) || !(section.distance(&self.state) > 0.0) {
+            return;
+        }
+        self.ensure_dense();
+        let end = self.integrator.dense(upto);
+        if section.distance(&end) > 0.0 {
+            return;
+        }
+        let integ = &self.integrator;
+        if let Some(found) = crossing(|t| section.distance(&integ.dense(t)), self.time, upto) {
+            observer.on_section(found.after, &integ.dense(found.after), self.mode);
+        }
     }
 
     fn emit_samples<O: Observer<N>>(&mut self, grid: &mut SampleGrid, upto: f64, observer: &mut O) {
         if grid.time() > upto {
             return;
         }
-        let field = ModeField {
-            model: &self.model,
-            mode: self.mode,
-        };
-        self.integrator.prepare_dense(&field);
+        self.ensure_dense();
         while grid.time() <= upto {
             let t = grid.time();
             observer.on_sample(t, &self.integrator.dense(t), self.mode);
