@@ -461,7 +461,8 @@ impl<const N: usize> Integrator<N> {
         let mut k = [State::<N>::zeros(); N_STAGES];
         loop {
             // Clip to land on t_max exactly (set t = t_max rather than t + h: no round-off).
-            let clipped = h >= t_max - self.t;
+            // As in Hairer's codes, stretch by up to 1% rather than leave a sliver step.
+            let clipped = 1.01 * h >= t_max - self.t;
             let (h_try, t_new) = if clipped {
                 (t_max - self.t, t_max)
             } else {
