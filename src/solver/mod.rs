@@ -383,6 +383,15 @@ impl<const N: usize> Integrator<N> {
         self.h_next = None;
     }
 
+    /// Caps the step-size proposal at `h_max`, for a caller that knows the next discontinuity
+    /// is near (the end of a short flight). A smaller proposal, or a cap that is not a positive
+    /// finite number, is left as it is.
+    pub fn limit_next_step(&mut self, h_max: f64) {
+        if h_max.is_finite() && h_max > 0.0 {
+            self.h_next = Some(self.h_next.map_or(h_max, |h| h.min(h_max)));
+        }
+    }
+
     /// The current step-size proposal, if any.
     pub fn step_size(&self) -> Option<f64> {
         self.h_next
