@@ -70,11 +70,12 @@ pub fn decide<const N: usize>(
     }
     let end_state = bypass_map(y, f_y, r, a_y);
     let a_q = accel(&end_state);
-    if !(a_q < 0.0) {
+    // NaN counts as "would leave": the bypass must be sure.
+    if a_q.is_nan() || a_q >= 0.0 {
         return BypassVerdict::WouldLeave;
     }
     let difference = (bypass_map_raw(y, f_y, r, a_y) - bypass_map_raw(y, f_y, r, a_q)).amax();
-    if !(difference < eps) {
+    if difference.is_nan() || difference >= eps {
         return BypassVerdict::NotConverged { difference };
     }
     BypassVerdict::Apply(Bypass {

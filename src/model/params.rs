@@ -148,7 +148,8 @@ mod tests {
 
     #[test]
     fn each_out_of_domain_value_is_named() {
-        let cases: [(&str, fn(&mut ValveParams)); 8] = [
+        type Spoil = fn(&mut ValveParams);
+        let cases: [(&str, Spoil); 8] = [
             ("r", |p| p.r = 1.0),
             ("r", |p| p.r = 0.0),
             ("beta", |p| p.beta = 0.0),

@@ -114,18 +114,16 @@ pub fn resolve_impact<M: HybridModel<N>, const N: usize>(
         after,
         chatter_end,
     };
-    if policy.bypass {
-        if let BypassVerdict::Apply(b) = model.bypass(&before) {
-            let end = ChatterEnd {
-                time: time + b.chatter_time,
-                state: b.end_state,
-            };
-            let after = model.stick_state(&before);
-            return Transition {
-                event: event(EventKind::Bypass, after, Some(end)),
-                mode: Mode::Stick,
-            };
-        }
+    if let (true, BypassVerdict::Apply(b)) = (policy.bypass, model.bypass(&before)) {
+        let end = ChatterEnd {
+            time: time + b.chatter_time,
+            state: b.end_state,
+        };
+        let after = model.stick_state(&before);
+        return Transition {
+            event: event(EventKind::Bypass, after, Some(end)),
+            mode: Mode::Stick,
+        };
     }
     if before[VELOCITY].abs() < policy.settle_speed && model.acceleration(&before) < 0.0 {
         let after = model.stick_state(&before);

@@ -172,10 +172,10 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         if !(options.max_step.is_finite() && options.max_step > 0.0) {
             return Err(SimError::BadMaxStep(options.max_step));
         }
-        if let Some(section) = options.section {
-            if section.component >= N || !section.value.is_finite() {
-                return Err(SimError::BadSection(section));
-            }
+        if let Some(section) = options.section
+            && (section.component >= N || !section.value.is_finite())
+        {
+            return Err(SimError::BadSection(section));
         }
         model
             .check_state(&state)
@@ -484,7 +484,8 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
     }
 
     fn detect_section<O: Observer<N>>(&mut self, section: &Section, upto: f64, observer: &mut O) {
-        if !(upto > self.time) || !(section.distance(&self.state) > 0.0) {
+        let start = section.distance(&self.state);
+        if upto <= self.time || start.is_nan() || start <= 0.0 {
             return;
         }
         self.ensure_dense();
