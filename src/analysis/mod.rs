@@ -1,4 +1,9 @@
-//! Analyses built on the native simulator: periodic orbits, and (later) Poincaré sections,
-//! orbit families and bifurcation diagrams.
+//! Analyses built on the native simulator (thesis ch. 3–4): periodic orbits, the orbit family and
+//! its border, Poincaré sections, bifurcation diagrams, the approximate 1-D map, the free-flight
+//! equilibrium, and the plots of them.
 
+pub mod border;
+pub mod family;
 pub mod orbit;
+pub mod plot;
+pub mod poincare;

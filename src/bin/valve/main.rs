@@ -2,8 +2,11 @@
 //! by the library.
 
 mod bench;
+mod border;
 mod common;
+mod family;
 mod orbit;
+mod poincare;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -27,6 +30,12 @@ enum Command {
     Orbit(orbit::OrbitArgs),
     /// Throughput of the native simulator for both integrators.
     Bench(bench::BenchArgs),
+    /// The family of complete-chatter orbits from release over a range of q, as CSV.
+    Family(family::FamilyArgs),
+    /// Locate the border orbit q_c where the family's stick time goes to zero, as JSON.
+    Border(border::BorderArgs),
+    /// Steady-state crossings of a Poincaré section, as CSV and a JSON summary.
+    Poincare(poincare::PoincareArgs),
 }
 
 fn main() {
@@ -35,6 +44,9 @@ fn main() {
         Command::Simulate(args) => simulate::run(args),
         Command::Orbit(args) => orbit::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Family(args) => family::run(args),
+        Command::Border(args) => border::run(args),
+        Command::Poincare(args) => poincare::run(args),
     };
     if let Err(common::CliError(message)) = result {
         eprintln!("valve: error: {}", message.replace('\n', " "));

@@ -1,0 +1,202 @@
+//! SVG plots with labelled axes (plotters' SVG backend; text is written as SVG `<text>`, so no
+//! system font is needed). A figure is a stack of panels sharing nothing but the width.
+
+use plotters::prelude::*;
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// Small dots (section points, bifurcation diagrams).
+    Dots,
+    /// A polyline through the points in order.
+    Line,
+    /// A polyline, dashed look by thinner stroke (reference lines such as the diagonal).
+    Thin,
+}
+
+/// One data series of a panel.
+#[derive(Debug, Clone)]
+pub struct Series {
+    pub label: Option<String>,
+    pub style: Style,
+    pub points: Vec<(f64, f64)>,
+}
+
+impl Series {
+    pub fn new(style: Style, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            label: None,
+            style,
+            points,
+        }
+    }
+
+    pub fn labelled(mut self, label: impl Into<String>) -> Self {
+        self.label = Some(label.into());
+        self
+    }
+}
+
+/// One panel: title, axis labels, series, and an optional fixed range.
+#[derive(Debug, Clone, Default)]
+pub struct Panel {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+    pub x_range: Option<(f64, f64)>,
+    pub y_range: Option<(f64, f64)>,
+    /// Relative height in the figure (default 1).
+    pub weight: Option<f64>,
+}
+
+impl Panel {
+    pub fn new(title: &str, x_label: &str, y_label: &str) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            ..Default::default()
+        }
+    }
+
+    pub fn with(mut self, series: Series) -> Self {
+        self.series.push(series);
+        self
+    }
+}
+
+const COLORS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(80, 80, 80),
+];
+
+/// The range of the finite values, padded by 3 %, never empty.
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let span = hi - lo;
+    let pad = if span > 0.0 {
+        0.03 * span
+    } else {
+        0.5 * lo.abs().max(1e-12)
+    };
+    (lo - pad, hi + pad)
+}
+
+type PlotResult = Result<(), String>;
+
+fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("plot: {e:?}")
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    panel: &Panel,
+) -> PlotResult {
+    let xs = panel
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0));
+    let ys = panel
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1));
+    let (x0, x1) = panel.x_range.unwrap_or_else(|| range(xs));
+    let (y0, y1) = panel.y_range.unwrap_or_else(|| range(ys));
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(78)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(&panel.x_label)
+        .y_desc(&panel.y_label)
+        .x_labels(8)
+        .y_labels(6)
+        .label_style(("sans-serif", 12))
+        .axis_desc_style(("sans-serif", 14))
+        .light_line_style(WHITE)
+        .draw()
+        .map_err(err)?;
+    let inside = |&(x, y): &(f64, f64)| x >= x0 && x <= x1 && y >= y0 && y <= y1;
+    let mut legend = false;
+    for (i, s) in panel.series.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        let finite: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .collect();
+        let anno = match s.style {
+            Style::Dots => chart
+                .draw_series(
+                    finite
+                        .iter()
+                        .filter(|p| inside(p))
+                        .map(|&p| Circle::new(p, 1, color.filled())),
+                )
+                .map_err(err)?,
+            Style::Line => chart
+                .draw_series(LineSeries::new(finite, color.stroke_width(2)))
+                .map_err(err)?,
+            Style::Thin => chart
+                .draw_series(LineSeries::new(finite, color.stroke_width(1)))
+                .map_err(err)?,
+        };
+        if let Some(label) = &s.label {
+            legend = true;
+            anno.label(label.as_str()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
+            });
+        }
+    }
+    if legend {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 12))
+            .draw()
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Renders panels stacked vertically into an SVG document of the given width and total height.
+pub fn render_svg(panels: &[Panel], width: u32, height: u32) -> Result<String, String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let weights: Vec<f64> = panels.iter().map(|p| p.weight.unwrap_or(1.0)).collect();
+        let total: f64 = weights.iter().sum();
+        let mut rest = root.clone();
+        for (i, panel) in panels.iter().enumerate() {
+            if i + 1 == panels.len() {
+                draw_panel(&rest, panel)?;
+            } else {
+                let h = (height as f64 * weights[i] / total).round() as u32;
+                let (top, bottom) = rest.split_vertically(h);
+                draw_panel(&top, panel)?;
+                rest = bottom;
+            }
+        }
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}

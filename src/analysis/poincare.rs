@@ -1,0 +1,266 @@
+//! Poincaré sections of the valve (spec §7): the plane `pressure = value`, crossed with the
+//! pressure decreasing. Crossings are located as events on the integrator's dense output by the
+//! simulator, never interpolated from samples.
+
+use serde::Serialize;
+
+use crate::model::{LIFT, PRESSURE, ReliefValve, State, VELOCITY, ValveParams};
+use crate::sim::{
+    Crossing, Event, EventKind, Mode, Observer, Section, SimError, SimOptions, Simulator,
+};
+
+/// The section of the thesis: `y3 = 9.7`.
+pub const THESIS_SECTION: f64 = 9.7;
+
+/// The falling pressure section `y3 = value`.
+pub fn pressure_section(value: f64) -> Section {
+    Section {
+        component: PRESSURE,
+        value,
+        direction: Crossing::Falling,
+    }
+}
+
+/// One crossing of the section, with what happened since the previous one.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SectionPoint {
+    /// Crossing number in the run, counting from 0 (transient crossings included).
+    pub index: usize,
+    pub time: f64,
+    pub lift: f64,
+    pub velocity: f64,
+    /// Ordinary impacts (events of kind `impact`) since the previous crossing (or the start).
+    pub impacts: u64,
+    /// Whether a chatter sequence completed (bypass or settle) since the previous crossing.
+    pub complete_chatter: bool,
+}
+
+/// How long a section run is.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ReturnOptions {
+    /// Crossings discarded before keeping any.
+    pub transient: usize,
+    /// Crossings kept.
+    pub samples: usize,
+    /// Give up when no crossing occurs within this time (the trajectory may have settled on the
+    /// free-flight equilibrium, or stays above the section).
+    pub max_return_time: f64,
+}
+
+impl Default for ReturnOptions {
+    fn default() -> Self {
+        Self {
+            transient: 400,
+            samples: 100,
+            max_return_time: 50.0,
+        }
+    }
+}
+
+/// Why a section run ended early or failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AnalysisError {
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error("{0}")]
+    Domain(#[from] crate::model::DomainError),
+    #[error("no section crossing within {max_time} time units after t = {time}")]
+    NoReturn { time: f64, max_time: f64 },
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// Counts impacts between crossings and records the crossings.
+#[derive(Debug, Default)]
+struct SectionRecorder {
+    crossings: usize,
+    impacts: u64,
+    complete: bool,
+    keep_from: usize,
+    points: Vec<SectionPoint>,
+}
+
+impl Observer<3> for SectionRecorder {
+    fn on_event(&mut self, event: &Event<3>) {
+        match event.kind {
+            EventKind::Impact => self.impacts += 1,
+            EventKind::Bypass | EventKind::Settle => self.complete = true,
+            EventKind::Release => {}
+        }
+    }
+
+    fn on_section(&mut self, time: f64, y: &State<3>, _mode: Mode) {
+        if self.crossings >= self.keep_from {
+            self.points.push(SectionPoint {
+                index: self.crossings,
+                time,
+                lift: y[LIFT],
+                velocity: y[VELOCITY],
+                impacts: self.impacts,
+                complete_chatter: self.complete,
+            });
+        }
+        self.crossings += 1;
+        self.impacts = 0;
+        self.complete = false;
+    }
+}
+
+/// Sim options with the falling pressure section set.
+pub fn with_section(options: &SimOptions, value: f64) -> SimOptions {
+    SimOptions {
+        section: Some(pressure_section(value)),
+        ..*options
+    }
+}
+
+/// A valve simulator started at release `(0, 0, δ)` with the section set.
+pub fn release_simulator(
+    params: &ValveParams,
+    options: &SimOptions,
+    section: f64,
+) -> Result<Simulator<ReliefValve, 3>, AnalysisError> {
+    let valve = ReliefValve::new(*params)?;
+    let start = State::<3>::from(params.release_state());
+    Ok(Simulator::new(
+        valve,
+        0.0,
+        start,
+        with_section(options, section),
+    )?)
+}
+
+/// Runs `sim` (which must have a section set) through `transient + samples` crossings and
+/// returns the last `samples` of them. The simulator stops just after the last crossing (within
+/// one slice), so a continuation can go on from it.
+pub fn section_returns(
+    sim: &mut Simulator<ReliefValve, 3>,
+    returns: &ReturnOptions,
+) -> Result<Vec<SectionPoint>, AnalysisError> {
+    if sim.options().section.is_none() {
+        return Err(AnalysisError::Invalid(
+            "the simulator has no section set".into(),
+        ));
+    }
+    if !(returns.max_return_time.is_finite() && returns.max_return_time > 0.0) {
+        return Err(AnalysisError::Invalid(format!(
+            "max return time {} must be positive and finite",
+            returns.max_return_time
+        )));
+    }
+    let wanted = returns.transient + returns.samples;
+    let mut rec = SectionRecorder {
+        keep_from: returns.transient,
+        ..Default::default()
+    };
+    // Short slices stop the run soon after the last crossing.
+    const SLICE: f64 = 0.25;
+    let mut last_crossing_time = sim.time();
+    let mut seen = 0;
+    while rec.crossings < wanted {
+        if sim.time() - last_crossing_time > returns.max_return_time {
+            return Err(AnalysisError::NoReturn {
+                time: last_crossing_time,
+                max_time: returns.max_return_time,
+            });
+        }
+        let target = sim.time() + SLICE;
+        sim.advance_to(target, &mut rec)?;
+        if rec.crossings > seen {
+            seen = rec.crossings;
+            last_crossing_time = sim.time();
+        }
+    }
+    rec.points.truncate(returns.samples);
+    Ok(rec.points)
+}
+
+/// The smallest period `p <= max_period` with every kept point equal (to `tol` in both
+/// coordinates) to the point `p` returns later, or `None`. Needs at least `2p` points.
+pub fn detect_period(points: &[SectionPoint], tol: f64, max_period: usize) -> Option<usize> {
+    let close = |a: &SectionPoint, b: &SectionPoint| {
+        (a.lift - b.lift).abs() <= tol && (a.velocity - b.velocity).abs() <= tol
+    };
+    (1..=max_period)
+        .filter(|p| 2 * p <= points.len())
+        .find(|&p| (0..points.len() - p).all(|i| close(&points[i], &points[i + p])))
+}
+
+/// The number of distinct points: a point is new when it is farther than `tol` (in either
+/// coordinate) from every point found before it.
+pub fn distinct_points(points: &[SectionPoint], tol: f64) -> usize {
+    let mut reps: Vec<(f64, f64)> = Vec::new();
+    for p in points {
+        if !reps
+            .iter()
+            .any(|&(l, v)| (p.lift - l).abs() <= tol && (p.velocity - v).abs() <= tol)
+        {
+            reps.push((p.lift, p.velocity));
+        }
+    }
+    reps.len()
+}
+
+/// The distinct impact counts per return, ascending.
+pub fn impact_counts(points: &[SectionPoint]) -> Vec<u64> {
+    let mut counts: Vec<u64> = points.iter().map(|p| p.impacts).collect();
+    counts.sort_unstable();
+    counts.dedup();
+    counts
+}
+
+/// The steady state on the section, summarised.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PoincareSummary {
+    pub section: f64,
+    pub transient: usize,
+    pub samples: usize,
+    pub tolerance: f64,
+    pub distinct_points: usize,
+    pub impacts_per_return: Vec<u64>,
+    /// The detected period, or `None` (serialised as the string "none").
+    #[serde(serialize_with = "period_or_none")]
+    pub period: Option<usize>,
+    pub time_first: f64,
+    pub time_last: f64,
+}
+
+fn period_or_none<S: serde::Serializer>(p: &Option<usize>, s: S) -> Result<S::Ok, S::Error> {
+    match p {
+        Some(p) => s.serialize_u64(*p as u64),
+        None => s.serialize_str("none"),
+    }
+}
+
+/// Largest period looked for by [`summarize`].
+pub const MAX_PERIOD: usize = 64;
+
+pub fn summarize(
+    points: &[SectionPoint],
+    section: f64,
+    returns: &ReturnOptions,
+    tol: f64,
+) -> PoincareSummary {
+    PoincareSummary {
+        section,
+        transient: returns.transient,
+        samples: points.len(),
+        tolerance: tol,
+        distinct_points: distinct_points(points, tol),
+        impacts_per_return: impact_counts(points),
+        period: detect_period(points, tol, MAX_PERIOD),
+        time_first: points.first().map_or(f64::NAN, |p| p.time),
+        time_last: points.last().map_or(f64::NAN, |p| p.time),
+    }
+}
+
+/// The steady state from release at `params`: the kept crossings of the section.
+pub fn poincare(
+    params: &ValveParams,
+    options: &SimOptions,
+    section: f64,
+    returns: &ReturnOptions,
+) -> Result<Vec<SectionPoint>, AnalysisError> {
+    let mut sim = release_simulator(params, options, section)?;
+    section_returns(&mut sim, returns)
+}
