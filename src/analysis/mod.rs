@@ -2,8 +2,10 @@
 //! its border, Poincaré sections, bifurcation diagrams, the approximate 1-D map, the free-flight
 //! equilibrium, and the plots of them.
 
+pub mod bifurcation;
 pub mod border;
 pub mod family;
+pub mod fit;
 pub mod orbit;
 pub mod plot;
 pub mod poincare;

@@ -8,9 +8,11 @@ use plotters::prelude::*;
 pub enum Style {
     /// Small dots (section points, bifurcation diagrams).
     Dots,
+    /// Visible markers (sparse points).
+    Markers,
     /// A polyline through the points in order.
     Line,
-    /// A polyline, dashed look by thinner stroke (reference lines such as the diagonal).
+    /// A thin polyline (reference lines such as the diagonal).
     Thin,
 }
 
@@ -143,12 +145,24 @@ fn draw_panel<DB: DrawingBackend>(
             .filter(|p| p.0.is_finite() && p.1.is_finite())
             .collect();
         let anno = match s.style {
-            Style::Dots => chart
+            Style::Dots => {
+                // One dot per pixel: a dense diagram stays a small file.
+                let mut seen = std::collections::HashSet::new();
+                let dots: Vec<(f64, f64)> = finite
+                    .iter()
+                    .copied()
+                    .filter(|p| inside(p) && seen.insert(chart.backend_coord(p)))
+                    .collect();
+                chart
+                    .draw_series(dots.into_iter().map(|p| Circle::new(p, 1, color.filled())))
+                    .map_err(err)?
+            }
+            Style::Markers => chart
                 .draw_series(
                     finite
                         .iter()
                         .filter(|p| inside(p))
-                        .map(|&p| Circle::new(p, 1, color.filled())),
+                        .map(|&p| Circle::new(p, 3, color.filled())),
                 )
                 .map_err(err)?,
             Style::Line => chart

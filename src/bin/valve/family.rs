@@ -115,7 +115,7 @@ pub fn run(args: &FamilyArgs) -> CliResult {
         )
         .with(
             Series::new(
-                Style::Dots,
+                Style::Markers,
                 rows.iter()
                     .filter(|r| !r.complete_chatter)
                     .map(|r| (r.q, 0.0))

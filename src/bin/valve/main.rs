@@ -2,6 +2,7 @@
 //! by the library.
 
 mod bench;
+mod bifurcation;
 mod border;
 mod common;
 mod family;
@@ -36,6 +37,8 @@ enum Command {
     Border(border::BorderArgs),
     /// Steady-state crossings of a Poincaré section, as CSV and a JSON summary.
     Poincare(poincare::PoincareArgs),
+    /// Brute-force bifurcation diagram (section points against q, delta or r), in parallel.
+    Bifurcation(bifurcation::BifurcationArgs),
 }
 
 fn main() {
@@ -47,6 +50,7 @@ fn main() {
         Command::Family(args) => family::run(args),
         Command::Border(args) => border::run(args),
         Command::Poincare(args) => poincare::run(args),
+        Command::Bifurcation(args) => bifurcation::run(args),
     };
     if let Err(common::CliError(message)) = result {
         eprintln!("valve: error: {}", message.replace('\n', " "));

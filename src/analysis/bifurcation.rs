@@ -1,0 +1,195 @@
+//! Brute-force bifurcation diagrams: the steady-state section points against a parameter, one
+//! simulation per parameter value, in parallel over all cores. The output order is the order of
+//! the values whatever the scheduling, and each value's computation does not depend on which
+//! thread runs it, so a parallel sweep equals a serial one bit for bit.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::fit::{Poly, polyfit};
+use super::poincare::{
+    AnalysisError, ReturnOptions, SectionPoint, release_simulator, section_returns, with_section,
+};
+use crate::model::{ReliefValve, State, ValveParams};
+use crate::sim::{SimOptions, Simulator};
+
+/// The parameter swept.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Param {
+    Q,
+    Delta,
+    R,
+}
+
+impl Param {
+    pub fn name(self) -> &'static str {
+        match self {
+            Param::Q => "q",
+            Param::Delta => "delta",
+            Param::R => "r",
+        }
+    }
+
+    /// `base` with this parameter set to `value`.
+    pub fn set(self, base: &ValveParams, value: f64) -> ValveParams {
+        let mut p = *base;
+        match self {
+            Param::Q => p.q = value,
+            Param::Delta => p.delta = value,
+            Param::R => p.r = value,
+        }
+        p
+    }
+}
+
+/// Which section coordinate a diagram shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Coordinate {
+    Lift,
+    Velocity,
+}
+
+impl Coordinate {
+    pub fn of(self, p: &SectionPoint) -> f64 {
+        match self {
+            Coordinate::Lift => p.lift,
+            Coordinate::Velocity => p.velocity,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Coordinate::Lift => "lift",
+            Coordinate::Velocity => "velocity",
+        }
+    }
+}
+
+/// What to sweep and how.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sweep {
+    pub param: Param,
+    pub values: Vec<f64>,
+    /// The section `pressure = section`, falling.
+    pub section: f64,
+    pub returns: ReturnOptions,
+    /// Start each value from the last section point of the previous value (the previous
+    /// attractor) instead of from release.
+    pub continuation: bool,
+    /// With `continuation`: the values are cut into this many contiguous chains, each started
+    /// from release and run in order; the chains run in parallel. The cut depends only on the
+    /// number of values, so the result does not depend on the number of threads.
+    pub chains: usize,
+}
+
+/// The steady state at one parameter value.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Column {
+    pub value: f64,
+    pub points: Vec<SectionPoint>,
+    /// Why the value has no (or fewer) points, if it failed.
+    pub error: Option<String>,
+}
+
+fn run_value(
+    base: &ValveParams,
+    options: &SimOptions,
+    sweep: &Sweep,
+    value: f64,
+    from: Option<&SectionPoint>,
+) -> Column {
+    let params = sweep.param.set(base, value);
+    let sim = match from {
+        None => release_simulator(&params, options, sweep.section),
+        Some(p) => ReliefValve::new(params)
+            .map_err(AnalysisError::from)
+            .and_then(|valve| {
+                let start = State::<3>::new(p.lift, p.velocity, sweep.section);
+                Simulator::new(valve, 0.0, start, with_section(options, sweep.section))
+                    .map_err(AnalysisError::from)
+            }),
+    };
+    let result = sim.and_then(|mut sim| section_returns(&mut sim, &sweep.returns));
+    match result {
+        Ok(points) => Column {
+            value,
+            points,
+            error: None,
+        },
+        Err(e) => Column {
+            value,
+            points: Vec::new(),
+            error: Some(e.to_string()),
+        },
+    }
+}
+
+/// A chain of values run in order, each from the previous one's last point.
+fn run_chain(
+    base: &ValveParams,
+    options: &SimOptions,
+    sweep: &Sweep,
+    values: &[f64],
+    progress: &(dyn Fn() + Sync),
+) -> Vec<Column> {
+    let mut out: Vec<Column> = Vec::with_capacity(values.len());
+    for &v in values {
+        let from = out.last().and_then(|c| c.points.last());
+        let column = run_value(base, options, sweep, v, from);
+        progress();
+        out.push(column);
+    }
+    out
+}
+
+/// The contiguous index ranges of `chains` chains over `n` values (sizes differ by at most 1).
+pub fn chain_ranges(n: usize, chains: usize) -> Vec<std::ops::Range<usize>> {
+    let chains = chains.clamp(1, n.max(1));
+    (0..chains)
+        .map(|k| (k * n / chains)..((k + 1) * n / chains))
+        .collect()
+}
+
+/// Runs the sweep, in parallel (rayon) or serially; `progress` is called once per value done.
+pub fn sweep(
+    base: &ValveParams,
+    options: &SimOptions,
+    sweep: &Sweep,
+    parallel: bool,
+    progress: &(dyn Fn() + Sync),
+) -> Vec<Column> {
+    if sweep.continuation {
+        let ranges = chain_ranges(sweep.values.len(), sweep.chains);
+        let chain = |r: &std::ops::Range<usize>| {
+            run_chain(base, options, sweep, &sweep.values[r.clone()], progress)
+        };
+        let parts: Vec<Vec<Column>> = if parallel {
+            ranges.par_iter().map(chain).collect()
+        } else {
+            ranges.iter().map(chain).collect()
+        };
+        return parts.into_iter().flatten().collect();
+    }
+    let one = |&v: &f64| {
+        let c = run_value(base, options, sweep, v, None);
+        progress();
+        c
+    };
+    if parallel {
+        sweep.values.par_iter().map(one).collect()
+    } else {
+        sweep.values.iter().map(one).collect()
+    }
+}
+
+/// A low-order fit of the section coordinate in the parameter over all points, to subtract:
+/// the raw coordinates drift almost linearly with the parameter and hide the cascade.
+pub fn trend(columns: &[Column], coordinate: Coordinate, degree: usize) -> Option<Poly> {
+    let points: Vec<(f64, f64)> = columns
+        .iter()
+        .flat_map(|c| c.points.iter().map(move |p| (c.value, coordinate.of(p))))
+        .collect();
+    polyfit(&points, degree)
+}

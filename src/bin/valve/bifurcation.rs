@@ -1,0 +1,229 @@
+//! `valve bifurcation`: the brute-force bifurcation diagram, section points against a parameter.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::{Args, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use relief_valve::analysis::bifurcation::{Column, Coordinate, Param, Sweep, sweep, trend};
+use relief_valve::analysis::family::linspace;
+use relief_valve::analysis::plot::{Panel, Series, Style, render_svg};
+use relief_valve::analysis::poincare::{ReturnOptions, THESIS_SECTION};
+
+use crate::common::{CliError, CliResult, ModelArgs, SolverArgs};
+use crate::family::{finite, write_text};
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ParamArg {
+    Q,
+    Delta,
+    R,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum CoordinateArg {
+    Lift,
+    Velocity,
+}
+
+#[derive(Args, Debug)]
+pub struct BifurcationArgs {
+    /// The parameter swept (the others come from the model flags).
+    #[arg(long, value_enum, default_value = "q")]
+    pub param: ParamArg,
+    /// First value of the parameter.
+    #[arg(long)]
+    pub from: f64,
+    /// Last value of the parameter.
+    #[arg(long)]
+    pub to: f64,
+    /// Number of values (evenly spaced, ends included).
+    #[arg(long, default_value_t = 200)]
+    pub n: usize,
+    /// Section crossings discarded per value.
+    #[arg(long, default_value_t = 300)]
+    pub transient: usize,
+    /// Section crossings kept per value.
+    #[arg(long, default_value_t = 100)]
+    pub samples: usize,
+    /// The section `pressure = VALUE`, falling.
+    #[arg(long, default_value_t = THESIS_SECTION)]
+    pub section: f64,
+    /// A value fails when no crossing comes within this time.
+    #[arg(long, default_value_t = 50.0)]
+    pub max_return_time: f64,
+    /// Start each value from the previous value's attractor (its last section point).
+    #[arg(long = "continue")]
+    pub continuation: bool,
+    /// With --continue: cut the sweep into this many chains run in parallel (each chain starts
+    /// from release). 1 is a single serial continuation.
+    #[arg(long, default_value_t = 1)]
+    pub chains: usize,
+    /// Run on one thread (the result is the same bit for bit).
+    #[arg(long)]
+    pub serial: bool,
+    /// The section coordinate plotted and detrended.
+    #[arg(long, value_enum, default_value = "velocity")]
+    pub coordinate: CoordinateArg,
+    /// Subtract a least-squares polynomial of this degree in the parameter (1 when given bare).
+    #[arg(long, num_args = 0..=1, default_missing_value = "1")]
+    pub detrend: Option<usize>,
+    /// CSV of every kept point: value,index,time,lift,velocity,impacts,complete_chatter[,detrended].
+    #[arg(long)]
+    pub output: Option<PathBuf>,
+    /// SVG: the diagram, and the impacts per return below it.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub solver: SolverArgs,
+}
+
+fn progress_bar(n: usize) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(n as u64);
+    if let Ok(style) =
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} values, eta {eta}")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+pub fn run(args: &BifurcationArgs) -> CliResult {
+    finite("from", args.from)?;
+    finite("to", args.to)?;
+    finite("section", args.section)?;
+    if args.n == 0 || args.samples == 0 {
+        return Err(CliError("--n and --samples must be at least 1".into()));
+    }
+    if args.chains == 0 {
+        return Err(CliError("--chains must be at least 1".into()));
+    }
+    let param = match args.param {
+        ParamArg::Q => Param::Q,
+        ParamArg::Delta => Param::Delta,
+        ParamArg::R => Param::R,
+    };
+    let coordinate = match args.coordinate {
+        CoordinateArg::Lift => Coordinate::Lift,
+        CoordinateArg::Velocity => Coordinate::Velocity,
+    };
+    let base = args.model.params()?;
+    let options = args.solver.options()?;
+    let values = linspace(args.from, args.to, args.n);
+    for &v in &values {
+        param.set(&base, v).validate()?;
+    }
+    let spec = Sweep {
+        param,
+        values,
+        section: args.section,
+        returns: ReturnOptions {
+            transient: args.transient,
+            samples: args.samples,
+            max_return_time: args.max_return_time,
+        },
+        continuation: args.continuation,
+        chains: args.chains,
+    };
+    let bar = progress_bar(args.n);
+    let started = Instant::now();
+    let columns = sweep(&base, &options, &spec, !args.serial, &|| bar.inc(1));
+    let wall = started.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let fit = match args.detrend {
+        Some(degree) => Some(
+            trend(&columns, coordinate, degree)
+                .ok_or_else(|| CliError(format!("--detrend {degree}: too few points to fit")))?,
+        ),
+        None => None,
+    };
+    let value_of = |c: &Column, y: f64| match &fit {
+        Some(f) => y - f.eval(c.value),
+        None => y,
+    };
+    if let Some(path) = &args.output {
+        let mut csv = format!(
+            "{},index,time,lift,velocity,impacts,complete_chatter{}\n",
+            param.name(),
+            if fit.is_some() { ",detrended" } else { "" }
+        );
+        for c in &columns {
+            for p in &c.points {
+                csv.push_str(&format!(
+                    "{},{},{},{},{},{},{}",
+                    c.value, p.index, p.time, p.lift, p.velocity, p.impacts, p.complete_chatter
+                ));
+                if fit.is_some() {
+                    csv.push_str(&format!(",{}", value_of(c, coordinate.of(p))));
+                }
+                csv.push('\n');
+            }
+        }
+        write_text(path, &csv)?;
+    }
+    if let Some(path) = &args.plot {
+        let name = param.name();
+        let y_label = match (&fit, coordinate) {
+            (Some(_), c) => format!("{} at section − trend", c.name()),
+            (None, c) => format!("{} at section", c.name()),
+        };
+        let diagram = Panel::new(
+            &format!(
+                "Bifurcation diagram, section y3 = {} (falling){}",
+                args.section,
+                if fit.is_some() { ", detrended" } else { "" }
+            ),
+            name,
+            &y_label,
+        )
+        .with(Series::new(
+            Style::Dots,
+            columns
+                .iter()
+                .flat_map(|c| c.points.iter().map(move |p| (c, p)))
+                .map(|(c, p)| (c.value, value_of(c, coordinate.of(p))))
+                .collect(),
+        ));
+        let mut impacts = Panel::new("Impacts per return", name, "impacts").with(Series::new(
+            Style::Dots,
+            columns
+                .iter()
+                .flat_map(|c| c.points.iter().map(|p| (c.value, p.impacts as f64)))
+                .collect(),
+        ));
+        impacts.weight = Some(0.5);
+        write_text(
+            path,
+            &render_svg(&[diagram, impacts], 900, 800).map_err(CliError)?,
+        )?;
+    }
+    let failed: Vec<serde_json::Value> = columns
+        .iter()
+        .filter_map(|c| {
+            c.error
+                .as_ref()
+                .map(|e| serde_json::json!({"value": c.value, "error": e}))
+        })
+        .collect();
+    let json = serde_json::json!({
+        "param": param.name(),
+        "values": args.n,
+        "points": columns.iter().map(|c| c.points.len()).sum::<usize>(),
+        "transient": args.transient,
+        "samples": args.samples,
+        "continuation": args.continuation,
+        "chains": if args.continuation { args.chains } else { 0 },
+        "threads": if args.serial { 1 } else { rayon::current_num_threads() },
+        "wall_time_s": wall,
+        "trend": fit,
+        "failed": failed,
+    });
+    println!("{json}");
+    Ok(())
+}
