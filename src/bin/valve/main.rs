@@ -5,6 +5,7 @@ mod bench;
 mod bifurcation;
 mod border;
 mod common;
+mod equilibrium;
 mod family;
 mod orbit;
 mod poincare;
@@ -39,6 +40,8 @@ enum Command {
     Poincare(poincare::PoincareArgs),
     /// Brute-force bifurcation diagram (section points against q, delta or r), in parallel.
     Bifurcation(bifurcation::BifurcationArgs),
+    /// The free-flight equilibrium, its eigenvalues and the Shilnikov condition, as JSON.
+    Equilibrium(equilibrium::EquilibriumArgs),
 }
 
 fn main() {
@@ -51,6 +54,7 @@ fn main() {
         Command::Border(args) => border::run(args),
         Command::Poincare(args) => poincare::run(args),
         Command::Bifurcation(args) => bifurcation::run(args),
+        Command::Equilibrium(args) => equilibrium::run(args),
     };
     if let Err(common::CliError(message)) = result {
         eprintln!("valve: error: {}", message.replace('\n', " "));
