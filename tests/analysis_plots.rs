@@ -89,4 +89,30 @@ fn family_poincare_and_bifurcation_plots_have_labelled_axes() {
         bif.to_str().unwrap(),
     ]);
     assert_labels(&bif, &["q", "velocity at section − trend", "impacts"]);
+
+    let (map, bif, cobweb) = (
+        dir.join("map.svg"),
+        dir.join("mapbif.svg"),
+        dir.join("cobweb.svg"),
+    );
+    valve(&[
+        "map",
+        "--scan",
+        "300",
+        "--n",
+        "20",
+        "--cobweb",
+        "0,1e-5",
+        "--output",
+        dir.join("map.json").to_str().unwrap(),
+        "--plot-map",
+        map.to_str().unwrap(),
+        "--plot-bifurcation",
+        bif.to_str().unwrap(),
+        "--plot-cobweb",
+        cobweb.to_str().unwrap(),
+    ]);
+    assert_labels(&map, &["Δy2", "Π(Δy2)", "measured", "approximation"]);
+    assert_labels(&bif, &["q", "Δy2 − ρΔq"]);
+    assert_labels(&cobweb, &["Δy2", "Π̃(Δy2 + σΔq) + ρΔq", "diagonal"]);
 }

@@ -7,6 +7,7 @@ pub mod border;
 pub mod equilibrium;
 pub mod family;
 pub mod fit;
+pub mod map;
 pub mod orbit;
 pub mod plot;
 pub mod poincare;

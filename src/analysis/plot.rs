@@ -96,6 +96,22 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// A tick label with as many digits as the axis span needs (plotters' default shows `0.0` for
+/// every tick of a span of 1e-5).
+pub fn tick(v: f64, span: f64) -> String {
+    if v == 0.0 || v.abs() < 1e-6 * span {
+        return "0".into();
+    }
+    let mag = v.abs().log10().floor();
+    if !(-3.0..5.0).contains(&mag) {
+        // Digits enough to tell ticks a tenth of the span apart.
+        let digits = ((v.abs() / span * 10.0).log10().ceil()).clamp(1.0, 8.0) as usize;
+        return format!("{v:.digits$e}");
+    }
+    let decimals = (-(span / 10.0).log10().floor()).clamp(0.0, 12.0) as usize;
+    format!("{v:.decimals$}")
+}
+
 type PlotResult = Result<(), String>;
 
 fn err<E: std::fmt::Debug>(e: E) -> String {
@@ -129,6 +145,8 @@ fn draw_panel<DB: DrawingBackend>(
         .y_desc(&panel.y_label)
         .x_labels(8)
         .y_labels(6)
+        .x_label_formatter(&|v| tick(*v, x1 - x0))
+        .y_label_formatter(&|v| tick(*v, y1 - y0))
         .label_style(("sans-serif", 12))
         .axis_desc_style(("sans-serif", 14))
         .light_line_style(WHITE)

@@ -7,6 +7,7 @@ mod border;
 mod common;
 mod equilibrium;
 mod family;
+mod map;
 mod orbit;
 mod poincare;
 mod simulate;
@@ -42,6 +43,8 @@ enum Command {
     Bifurcation(bifurcation::BifurcationArgs),
     /// The free-flight equilibrium, its eigenvalues and the Shilnikov condition, as JSON.
     Equilibrium(equilibrium::EquilibriumArgs),
+    /// The approximate 1-D Poincaré map at the border orbit: fitted constants and plots.
+    Map(map::MapArgs),
 }
 
 fn main() {
@@ -55,6 +58,7 @@ fn main() {
         Command::Poincare(args) => poincare::run(args),
         Command::Bifurcation(args) => bifurcation::run(args),
         Command::Equilibrium(args) => equilibrium::run(args),
+        Command::Map(args) => map::run(args),
     };
     if let Err(common::CliError(message)) = result {
         eprintln!("valve: error: {}", message.replace('\n', " "));
