@@ -408,9 +408,9 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             weights[VELOCITY] = scale;
             let a = self.model.acceleration(&self.state);
             if a < 0.0 {
-                // The flight lasts about 2·v/|a|: two steps at least, so its dense output is
-                // accurate on the flight's own scale.
-                self.integrator.limit_next_step(speed / -a);
+                // The flight lasts about 2·v/|a|: let one step cover it with a margin, but no
+                // more, so the impact is located on dense output of the flight's own scale.
+                self.integrator.limit_next_step(2.5 * speed / -a);
             }
         }
         self.integrator.set_atol_weights(weights);

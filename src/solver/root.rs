@@ -1,4 +1,4 @@
-//! Bracketing scalar root finder: Illinois (modified regula falsi) with a bisection safeguard,
+//! Bracketing scalar root finder: Anderson–Björck (modified regula falsi) with a bisection safeguard,
 //! run until the bracket is as narrow as floating point allows (adjacent doubles) unless a
 //! coarser `x_tol` is asked for.
 //!
@@ -93,13 +93,15 @@ pub fn find_root<F: FnMut(f64) -> f64>(
     if (fa > 0.0) == (fb > 0.0) {
         return Err(RootError::NotBracketed { a, b, fa, fb });
     }
-    // x0: "before" side (sign of fa); x1: "after" side. g0, g1 are the (Illinois-scaled)
-    // values used for interpolation; f0, f1 the true ones for the report.
+    // x0: "before" side (sign of fa); x1: "after" side. g0, g1 are the (Anderson–Björck
+    // scaled) values used for interpolation; f0, f1 the true ones for the report.
     let (mut x0, mut f0, mut g0) = (a, fa, fa);
     let (mut x1, mut f1, mut g1) = (b, fb, fb);
-    // Which side the last new point replaced, and how many times in a row.
-    let mut last_side = 2u8;
-    let mut same_side = 0u32;
+    // The side the last new point replaced: Some(true) for "after".
+    let mut last_after: Option<bool> = None;
+    // Safeguard: every 3 evaluations the bracket must have halved, or the next point bisects.
+    let mut checked_width = (x1 - x0).abs();
+    let mut since_check = 0u32;
     let mut it = 0u32;
     loop {
         let mid = 0.5 * x0 + 0.5 * x1;
@@ -111,60 +113,70 @@ pub fn find_root<F: FnMut(f64) -> f64>(
             iterations: it,
         };
         // Converged: nothing representable strictly between, or narrow enough.
-        if mid == x0 || mid == x1 || (x1 - x0).abs() <= opts.x_tol {
+        let width = (x1 - x0).abs();
+        if mid == x0 || mid == x1 || width <= opts.x_tol {
             return Ok(report);
         }
         if it >= opts.max_iter {
             return Err(RootError::MaxIterations { best: report });
         }
-        // Secant through the scaled values; bisect when one side has been kept three times
-        // (guarantees the bracket at least halves every few evaluations) or when the
-        // interpolant falls outside the open bracket (round-off near convergence).
         let mut x = x1 - g1 * (x1 - x0) / (g1 - g0);
         let inside = if x0 < x1 {
             x > x0 && x < x1
         } else {
             x < x0 && x > x1
         };
-        if same_side >= 2 || !inside {
+        let slow = since_check >= 3 && width > 0.5 * checked_width;
+        if since_check >= 3 {
+            checked_width = width;
+            since_check = 0;
+        }
+        if slow {
             x = mid;
+        } else if !inside {
+            // The interpolant rounds onto (or past) an end: that end is within round-off of
+            // the root, so probe a few ulps inside the bracket from it rather than bisecting.
+            let near = if (x - x0).abs() <= (x - x1).abs() {
+                x0
+            } else {
+                x1
+            };
+            let nudge = (4.0 * f64::EPSILON * near.abs()).max(f64::MIN_POSITIVE);
+            x = if (mid - near).abs() > nudge {
+                near + nudge.copysign(mid - near)
+            } else {
+                mid
+            };
         }
         let fx = f(x);
         it += 1;
+        since_check += 1;
         if fx.is_nan() {
             return Err(RootError::NonFinite { x, fx });
         }
         if fx == 0.0 {
             return Ok(Root::exact(x, it));
         }
-        let side = if (fx > 0.0) == (f0 > 0.0) { 0u8 } else { 1u8 };
-        if side == last_side {
-            same_side += 1;
-        } else {
-            same_side = 0;
-            last_side = side;
-        }
-        if side == 0 {
-            x0 = x;
-            f0 = fx;
-            g0 = fx;
-            // Illinois: the other end stays again, halve its weight.
-            if same_side >= 1 {
-                g1 *= 0.5;
+        let after = (fx > 0.0) != (f0 > 0.0);
+        // Anderson–Björck: when the same end is replaced twice running, the end that stays
+        // is weighted down by 1 − f_new/f_old (halved if that is not positive), which keeps
+        // regula falsi from creeping up on the root from one side.
+        let m = |f_new: f64, f_old: f64| {
+            let m = 1.0 - f_new / f_old;
+            if m > 0.0 { m } else { 0.5 }
+        };
+        if after {
+            if last_after == Some(true) {
+                g0 *= m(fx, f1);
             }
+            (x1, f1, g1) = (x, fx, fx);
         } else {
-            x1 = x;
-            f1 = fx;
-            g1 = fx;
-            if same_side >= 1 {
-                g0 *= 0.5;
+            if last_after == Some(false) {
+                g1 *= m(fx, f0);
             }
+            (x0, f0, g0) = (x, fx, fx);
         }
-        if same_side >= 3 {
-            // After the forced bisection the count restarts.
-            same_side = 0;
-            last_side = 2;
-        }
+        last_after = Some(after);
     }
 }
 

@@ -24,6 +24,9 @@ pub struct BenchArgs {
     /// Runs per method; the fastest is reported.
     #[arg(long, default_value_t = 20)]
     pub repeat: u32,
+    /// Only this method (default: both).
+    #[arg(long)]
+    pub method: Option<Method>,
 }
 
 pub fn run(args: &BenchArgs) -> CliResult {
@@ -50,7 +53,10 @@ pub fn run(args: &BenchArgs) -> CliResult {
         "evals/impact",
         "vs target"
     );
-    for method in [Method::Dopri5, Method::Dop853] {
+    let methods = args
+        .method
+        .map_or(vec![Method::Dopri5, Method::Dop853], |m| vec![m]);
+    for method in methods {
         let tolerances = Tolerances {
             rtol: args.rtol,
             ..Tolerances::default()
