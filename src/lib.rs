@@ -5,8 +5,10 @@
 //! - [`model`]: the valve's physics (spec §1–4), pure functions;
 //! - [`solver`]: embedded Runge–Kutta steppers with dense output, knowing nothing of valves;
 //! - [`sim`]: the hybrid event loop (flight, stick, impacts, release, bypass), generic over
-//!   [`sim::HybridModel`].
+//!   [`sim::HybridModel`];
+//! - [`fmi`]: the FMI 2.0 FMU (C ABI, variable table, model description), over `model` and `sim`.
 
+pub mod fmi;
 pub mod model;
 pub mod sim;
 pub mod solver;

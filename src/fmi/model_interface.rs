@@ -1,0 +1,71 @@
+//! The contract between the generic FMI instance and a model (the Reference-FMUs' `model.h`):
+//! start values, variable access by key, derivatives and event indicators by mode, the event
+//! update, and the co-simulation step. The instance knows the model only through this trait;
+//! the model knows nothing of the C ABI, the state machine or logging.
+
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+use super::variables::{Var, Variable};
+
+/// The FMI interface an instance was created for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub enum Kind {
+    ModelExchange,
+    CoSimulation,
+}
+
+/// A refusal by the model, with the message to log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelError(pub String);
+
+impl<E: std::fmt::Display> From<E> for ModelError {
+    fn from(e: E) -> Self {
+        ModelError(e.to_string())
+    }
+}
+
+/// The outcome of an event update (`fmi2NewDiscreteStates`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct EventOutcome {
+    /// The continuous states jumped (honestly: only when some component changed).
+    pub states_changed: bool,
+    /// What happened, for the `logEvents` category.
+    pub messages: Vec<String>,
+}
+
+pub trait FmiModel: Clone + Serialize + DeserializeOwned {
+    /// `modelIdentifier`: also names the shared library.
+    const MODEL_IDENTIFIER: &'static str;
+    /// The version of the model (the crate version): part of the identity of FMU states.
+    const MODEL_VERSION: &'static str;
+    const NUMBER_OF_STATES: usize;
+    const NUMBER_OF_EVENT_INDICATORS: usize;
+
+    /// The variable table.
+    fn variables() -> &'static [Variable];
+
+    /// The model at its start values.
+    fn new(kind: Kind) -> Self;
+
+    fn get_real(&self, key: Var) -> Result<f64, ModelError>;
+    fn get_integer(&self, key: Var) -> Result<i32, ModelError>;
+    /// Sets a value; the instance has already checked that the variable may be set now.
+    fn set_real(&mut self, key: Var, value: f64) -> Result<(), ModelError>;
+    fn set_integer(&mut self, key: Var, value: i32) -> Result<(), ModelError>;
+
+    /// `fmi2ExitInitializationMode`: checks the parameters and start values, prepares the run.
+    fn initialize(&mut self, time: f64) -> Result<(), ModelError>;
+
+    // Model Exchange.
+    fn continuous_states(&self, x: &mut [f64]);
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), ModelError>;
+    fn nominals(&self, x: &mut [f64]);
+    fn derivatives(&self, dx: &mut [f64]);
+    fn event_indicators(&self, z: &mut [f64]);
+    fn event_update(&mut self, time: f64) -> Result<EventOutcome, ModelError>;
+
+    // Co-Simulation.
+    /// Advances from `from` to `to` with every event inside the step; returns the event log.
+    fn do_step(&mut self, from: f64, to: f64) -> Result<Vec<String>, ModelError>;
+}

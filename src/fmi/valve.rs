@@ -1,0 +1,356 @@
+//! The relief valve behind the FMI contract: binds the variable table's keys to the physics
+//! (`crate::model`) and the event loop (`crate::sim`). Model Exchange takes its transitions from
+//! `sim::events` (the same functions the native simulator uses); Co-Simulation runs the native
+//! `Simulator` itself.
+
+use serde::{Deserialize, Serialize};
+
+use super::model_interface::{EventOutcome, FmiModel, Kind, ModelError};
+use super::variables::{self, Var, Variable};
+use crate::model::{LIFT, PRESSURE, ReliefValve, State, VELOCITY, ValveParams, flight, params};
+use crate::sim::{Event, EventKind, HybridModel, ImpactPolicy, Mode, SimOptions, Simulator, events};
+use crate::solver::Tolerances;
+
+/// Number of continuous states and of event indicators.
+pub const NX: usize = 3;
+pub const NZ: usize = 2;
+
+/// The solver options of the Co-Simulation (and of the native reference run of the FMU).
+pub fn sim_options(rtol: f64, atol: f64) -> SimOptions {
+    SimOptions {
+        tolerances: Tolerances { rtol, atol },
+        impacts: ImpactPolicy::default(),
+        ..SimOptions::default()
+    }
+}
+
+/// Counters of the discrete outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct EventCounts {
+    pub impacts: u64,
+    pub bypasses: u64,
+    pub settles: u64,
+    pub releases: u64,
+}
+
+impl EventCounts {
+    fn count(&mut self, kind: EventKind) {
+        match kind {
+            EventKind::Impact => self.impacts += 1,
+            EventKind::Bypass => self.bypasses += 1,
+            EventKind::Settle => self.settles += 1,
+            EventKind::Release => self.releases += 1,
+        }
+    }
+}
+
+/// The valve FMU's data: parameters, the (ME) state, and the (CS) simulator.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ValveFmu {
+    kind: Kind,
+    params: ValveParams,
+    rtol: f64,
+    atol: f64,
+    /// The continuous state (ME: as last set by the importer; CS: as after the last step).
+    y: State<3>,
+    /// The pressure start value was set explicitly (otherwise it follows delta: release state).
+    pressure_set: bool,
+    mode: Mode,
+    /// The outgoing speed of the last impact (at most 1): the scale of the impact indicator.
+    scale: f64,
+    counts: EventCounts,
+    sim: Option<Simulator<ReliefValve, 3>>,
+}
+
+fn describe(e: &Event<3>) -> String {
+    format!(
+        "{} at t = {:.17e}: ({:e}, {:e}, {:e}) -> ({:e}, {:e}, {:e})",
+        e.kind.name(),
+        e.time,
+        e.before[LIFT],
+        e.before[VELOCITY],
+        e.before[PRESSURE],
+        e.after[LIFT],
+        e.after[VELOCITY],
+        e.after[PRESSURE]
+    )
+}
+
+fn saturating_i32(n: u64) -> i32 {
+    i32::try_from(n).unwrap_or(i32::MAX)
+}
+
+impl ValveFmu {
+    fn valve(&self) -> ReliefValve {
+        ReliefValve { params: self.params }
+    }
+
+    fn field(&self) -> State<3> {
+        let valve = self.valve();
+        match self.mode {
+            Mode::Flight => valve.flight_field(&self.y),
+            Mode::Stick => valve.stick_field(&self.y),
+        }
+    }
+
+    /// Sets a parameter on a copy, validates the copy, keeps it only if valid.
+    fn set_param(&mut self, apply: impl FnOnce(&mut ValveParams)) -> Result<(), ModelError> {
+        let mut p = self.params;
+        apply(&mut p);
+        p.validate()?;
+        self.params = p;
+        Ok(())
+    }
+
+    fn set_start(&mut self, index: usize, value: f64) -> Result<(), ModelError> {
+        let mut y = [self.y[0], self.y[1], self.y[2]];
+        y[index] = value;
+        params::validate_state(&y)?;
+        self.y[index] = value;
+        Ok(())
+    }
+
+    /// Takes a transition of `sim::events` (ME event update).
+    fn take(&mut self, transition: events::Transition<3>, outcome: &mut EventOutcome) {
+        let e = transition.event;
+        self.counts.count(e.kind);
+        self.mode = transition.mode;
+        self.y = e.after;
+        if e.kind == EventKind::Impact {
+            let out = e.after[VELOCITY];
+            self.scale = if out > 0.0 { out.min(1.0) } else { 1.0 };
+        } else {
+            self.scale = 1.0;
+        }
+        outcome.messages.push(describe(&e));
+    }
+
+    fn sync_from_sim(&mut self) {
+        if let Some(sim) = &self.sim {
+            self.y = *sim.state();
+            self.mode = sim.mode();
+            let c = sim.counts();
+            self.counts = EventCounts {
+                impacts: c.impacts,
+                bypasses: c.bypasses,
+                settles: c.settles,
+                releases: c.releases,
+            };
+        }
+    }
+}
+
+impl FmiModel for ValveFmu {
+    const MODEL_IDENTIFIER: &'static str = "ReliefValve";
+    const MODEL_VERSION: &'static str = env!("CARGO_PKG_VERSION");
+    const NUMBER_OF_STATES: usize = NX;
+    const NUMBER_OF_EVENT_INDICATORS: usize = NZ;
+
+    fn variables() -> &'static [Variable] {
+        variables::VARIABLES
+    }
+
+    fn new(kind: Kind) -> Self {
+        let start = |key| variables::row(key).and_then(|v| v.start).unwrap_or(0.0);
+        let params = ValveParams {
+            kappa: start(Var::Kappa),
+            beta: start(Var::Beta),
+            delta: start(Var::Delta),
+            q: start(Var::Q),
+            r: start(Var::R),
+            bypass_tolerance: start(Var::BypassTolerance),
+        };
+        Self {
+            kind,
+            params,
+            rtol: start(Var::Rtol),
+            atol: start(Var::Atol),
+            y: State::<3>::new(start(Var::Lift), start(Var::Velocity), start(Var::Pressure)),
+            pressure_set: false,
+            mode: Mode::Flight,
+            scale: 1.0,
+            counts: EventCounts::default(),
+            sim: None,
+        }
+    }
+
+    fn get_real(&self, key: Var) -> Result<f64, ModelError> {
+        let p = &self.params;
+        Ok(match key {
+            Var::Kappa => p.kappa,
+            Var::Beta => p.beta,
+            Var::Delta => p.delta,
+            Var::R => p.r,
+            Var::BypassTolerance => p.bypass_tolerance,
+            Var::Rtol => self.rtol,
+            Var::Atol => self.atol,
+            Var::Q => p.q,
+            Var::Lift => self.y[LIFT],
+            Var::Velocity => self.y[VELOCITY],
+            Var::Pressure => self.y[PRESSURE],
+            Var::DerLift => self.field()[LIFT],
+            Var::DerVelocity => self.field()[VELOCITY],
+            Var::DerPressure => self.field()[PRESSURE],
+            Var::ValveFlow => flight::valve_flow(&self.y),
+            Var::Mode | Var::ImpactCount | Var::BypassCount | Var::ReleaseCount => {
+                return Err(ModelError(format!("{key:?} is not a Real")));
+            }
+        })
+    }
+
+    fn get_integer(&self, key: Var) -> Result<i32, ModelError> {
+        Ok(match key {
+            Var::Mode => match self.mode {
+                Mode::Flight => 0,
+                Mode::Stick => 1,
+            },
+            Var::ImpactCount => saturating_i32(self.counts.impacts),
+            Var::BypassCount => saturating_i32(self.counts.bypasses),
+            Var::ReleaseCount => saturating_i32(self.counts.releases),
+            _ => return Err(ModelError(format!("{key:?} is not an Integer"))),
+        })
+    }
+
+    fn set_real(&mut self, key: Var, value: f64) -> Result<(), ModelError> {
+        match key {
+            Var::Kappa => self.set_param(|p| p.kappa = value),
+            Var::Beta => self.set_param(|p| p.beta = value),
+            Var::Delta => {
+                self.set_param(|p| p.delta = value)?;
+                if !self.pressure_set {
+                    self.y[PRESSURE] = value;
+                }
+                Ok(())
+            }
+            Var::R => self.set_param(|p| p.r = value),
+            Var::BypassTolerance => self.set_param(|p| p.bypass_tolerance = value),
+            Var::Q => {
+                ValveParams::validate_q(value)?;
+                self.params.q = value;
+                Ok(())
+            }
+            Var::Rtol | Var::Atol => {
+                let (rtol, atol) = if key == Var::Rtol { (value, self.atol) } else { (self.rtol, value) };
+                Tolerances { rtol, atol }.validate().map_err(|e| ModelError(format!("{key:?}: {e}")))?;
+                (self.rtol, self.atol) = (rtol, atol);
+                Ok(())
+            }
+            Var::Lift => self.set_start(LIFT, value),
+            Var::Velocity => self.set_start(VELOCITY, value),
+            Var::Pressure => {
+                self.set_start(PRESSURE, value)?;
+                self.pressure_set = true;
+                Ok(())
+            }
+            _ => Err(ModelError(format!("{key:?} cannot be set"))),
+        }
+    }
+
+    fn set_integer(&mut self, key: Var, _value: i32) -> Result<(), ModelError> {
+        Err(ModelError(format!("{key:?} cannot be set")))
+    }
+
+    fn initialize(&mut self, time: f64) -> Result<(), ModelError> {
+        self.params.validate()?;
+        let valve = self.valve();
+        valve.check_state(&self.y)?;
+        self.mode = events::initial_mode(&valve, &self.y);
+        self.scale = 1.0;
+        self.counts = EventCounts::default();
+        if self.kind == Kind::CoSimulation {
+            let sim = Simulator::new(valve, time, self.y, sim_options(self.rtol, self.atol))?;
+            self.sim = Some(sim);
+            self.sync_from_sim();
+        }
+        Ok(())
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(self.y.as_slice());
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), ModelError> {
+        if let Some(bad) = x.iter().position(|v| !v.is_finite()) {
+            return Err(ModelError(format!("continuous state {bad} = {} is not finite", x[bad])));
+        }
+        self.y.copy_from_slice(x);
+        Ok(())
+    }
+
+    fn nominals(&self, x: &mut [f64]) {
+        for (slot, var) in x.iter_mut().zip(variables::states()) {
+            *slot = var.nominal.unwrap_or(1.0);
+        }
+    }
+
+    fn derivatives(&self, dx: &mut [f64]) {
+        dx.copy_from_slice(self.field().as_slice());
+    }
+
+    /// z0: the lift over the last outgoing speed, plus the smallest normal number so that it is
+    /// strictly positive on the seat right after a reset and turns negative exactly when the
+    /// lift does (flight; +1 in stick). z1: the release indicator (stick; −1 in flight).
+    fn event_indicators(&self, z: &mut [f64]) {
+        let valve = self.valve();
+        match self.mode {
+            Mode::Flight => {
+                z[0] = self.y[LIFT] / self.scale + f64::MIN_POSITIVE;
+                z[1] = -1.0;
+            }
+            Mode::Stick => {
+                z[0] = 1.0;
+                z[1] = valve.release_indicator(&self.y);
+            }
+        }
+    }
+
+    fn event_update(&mut self, time: f64) -> Result<EventOutcome, ModelError> {
+        let before = self.y;
+        let mut outcome = EventOutcome::default();
+        let policy = ImpactPolicy::default();
+        // At most: impact or bypass, then release (bounded: each transition changes the mode
+        // or leaves the plug on the seat moving up).
+        for _ in 0..4 {
+            let valve = self.valve();
+            let (lift, v) = (self.y[LIFT], self.y[VELOCITY]);
+            match self.mode {
+                Mode::Flight if lift < 0.0 || (lift == 0.0 && v < 0.0) => {
+                    // At or past the seat (an importer's integrator overshoots): resolve the
+                    // impact at the seat; the plug never stays below it.
+                    let t = events::resolve_impact(&valve, &policy, time, &self.y);
+                    self.take(t, &mut outcome);
+                }
+                Mode::Stick if valve.release_indicator(&self.y) >= 0.0 => {
+                    let t = events::resolve_release(&valve, time, &self.y);
+                    self.take(t, &mut outcome);
+                }
+                _ => break,
+            }
+        }
+        valve_check(&self.valve(), &self.y)?;
+        outcome.states_changed = self.y.iter().zip(before.iter()).any(|(a, b)| a.to_bits() != b.to_bits());
+        Ok(outcome)
+    }
+
+    fn do_step(&mut self, from: f64, to: f64) -> Result<Vec<String>, ModelError> {
+        let q = self.params.q;
+        let Some(sim) = self.sim.as_mut() else {
+            return Err(ModelError("the simulator is not initialized".into()));
+        };
+        let _ = from;
+        if sim.model().params.q.to_bits() != q.to_bits() {
+            let mut valve = *sim.model();
+            valve.params.q = q;
+            sim.set_model(valve);
+        }
+        let mut events: Vec<Event<3>> = Vec::new();
+        let result = sim.advance_to(to, &mut events);
+        self.sync_from_sim();
+        result?;
+        Ok(events.iter().map(describe).collect())
+    }
+}
+
+fn valve_check(valve: &ReliefValve, y: &State<3>) -> Result<(), ModelError> {
+    valve.check_state(y).map_err(ModelError::from)
+}
