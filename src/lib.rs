@@ -8,6 +8,7 @@
 //!   [`sim::HybridModel`];
 //! - [`fmi`]: the FMI 2.0 FMU (C ABI, variable table, model description), over `model` and `sim`.
 
+pub mod analysis;
 pub mod fmi;
 pub mod model;
 pub mod sim;
