@@ -66,7 +66,11 @@ fn status(s: Status) -> Fmi2Status {
 }
 
 /// Runs `body` on the component behind `c` as function `f`, catching panics.
-fn run(c: Fmi2Component, f: Function, body: impl FnOnce(&mut Instance<Model>, &mut HashSet<usize>) -> Outcome<Status>) -> Fmi2Status {
+fn run(
+    c: Fmi2Component,
+    f: Function,
+    body: impl FnOnce(&mut Instance<Model>, &mut HashSet<usize>) -> Outcome<Status>,
+) -> Fmi2Status {
     if c.is_null() {
         return status(Status::Error);
     }
@@ -74,7 +78,10 @@ fn run(c: Fmi2Component, f: Function, body: impl FnOnce(&mut Instance<Model>, &m
         // SAFETY: a non-null component is one that fmi2Instantiate returned and the importer
         // has not freed (the standard's contract); calls on one instance are not concurrent.
         let comp = unsafe { &mut *(c as *mut Component) };
-        let Component { instance, fmu_states } = comp;
+        let Component {
+            instance,
+            fmu_states,
+        } = comp;
         instance.call(f, |inst| body(inst, fmu_states))
     }));
     match result {
@@ -96,7 +103,9 @@ fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Outcome<&'a [T]> {
         return Ok(&[]);
     }
     if p.is_null() {
-        return Err(Fault::refuse(format!("{what} is a null pointer with {n} elements")));
+        return Err(Fault::refuse(format!(
+            "{what} is a null pointer with {n} elements"
+        )));
     }
     // SAFETY: the importer passes an array of n elements (the standard's contract).
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
@@ -107,7 +116,9 @@ fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Outcome<&'a mut [T]> {
         return Ok(&mut []);
     }
     if p.is_null() {
-        return Err(Fault::refuse(format!("{what} is a null pointer with {n} elements")));
+        return Err(Fault::refuse(format!(
+            "{what} is a null pointer with {n} elements"
+        )));
     }
     // SAFETY: as in `slice`.
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
@@ -156,7 +167,11 @@ pub extern "C" fn fmi2SetDebugLogging(
         let ptrs = slice(categories, n_categories, "categories")?;
         let mut names = Vec::with_capacity(ptrs.len());
         for &p in ptrs {
-            names.push(string(p).ok_or_else(|| Fault::refuse("a category name is a null pointer or not UTF-8"))?);
+            names.push(
+                string(p).ok_or_else(|| {
+                    Fault::refuse("a category name is a null pointer or not UTF-8")
+                })?,
+            );
         }
         inst.set_debug_logging(logging_on != FMI2_FALSE, &names)
     })
@@ -188,7 +203,11 @@ pub extern "C" fn fmi2Instantiate(
             logging_on != FMI2_FALSE,
         );
         let refuse = |message: &str| {
-            logger.log(Status::Error as c_int, Category::StatusError, &format!("fmi2Instantiate: {message}"));
+            logger.log(
+                Status::Error as c_int,
+                Category::StatusError,
+                &format!("fmi2Instantiate: {message}"),
+            );
             std::ptr::null_mut()
         };
         if name.is_none() {
@@ -203,9 +222,10 @@ pub extern "C" fn fmi2Instantiate(
             return refuse("fmuGUID is a null pointer or not UTF-8");
         };
         match Instance::<Model>::new(kind, guid, logger) {
-            Ok(instance) => {
-                Box::into_raw(Box::new(Component { instance, fmu_states: HashSet::new() })) as Fmi2Component
-            }
+            Ok(instance) => Box::into_raw(Box::new(Component {
+                instance,
+                fmu_states: HashSet::new(),
+            })) as Fmi2Component,
             Err(_) => std::ptr::null_mut(),
         }
     });
@@ -243,12 +263,16 @@ pub extern "C" fn fmi2SetupExperiment(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    run(c, Function::EnterInitializationMode, |inst, _| inst.enter_initialization_mode())
+    run(c, Function::EnterInitializationMode, |inst, _| {
+        inst.enter_initialization_mode()
+    })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    run(c, Function::ExitInitializationMode, |inst, _| inst.exit_initialization_mode())
+    run(c, Function::ExitInitializationMode, |inst, _| {
+        inst.exit_initialization_mode()
+    })
 }
 
 #[unsafe(no_mangle)]
@@ -264,14 +288,24 @@ pub extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
 // Getting and setting variable values.
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut f64) -> Fmi2Status {
+pub extern "C" fn fmi2GetReal(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut f64,
+) -> Fmi2Status {
     run(c, Function::GetReal, |inst, _| {
         inst.get_real(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?)
     })
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut c_int) -> Fmi2Status {
+pub extern "C" fn fmi2GetInteger(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut c_int,
+) -> Fmi2Status {
     run(c, Function::GetInteger, |inst, _| {
         inst.get_integer(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?)
     })
@@ -291,7 +325,12 @@ pub extern "C" fn fmi2GetBoolean(
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String) -> Fmi2Status {
+pub extern "C" fn fmi2GetString(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2String,
+) -> Fmi2Status {
     run(c, Function::GetString, |inst, _| {
         slice_mut(value, nvr, "value")?;
         inst.no_variables_of("String", slice(vr, nvr, "vr")?)
@@ -299,13 +338,27 @@ pub extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference,
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const f64) -> Fmi2Status {
-    run(c, Function::SetReal, |inst, _| inst.set_real(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
+pub extern "C" fn fmi2SetReal(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const f64,
+) -> Fmi2Status {
+    run(c, Function::SetReal, |inst, _| {
+        inst.set_real(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?)
+    })
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const c_int) -> Fmi2Status {
-    run(c, Function::SetInteger, |inst, _| inst.set_integer(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
+pub extern "C" fn fmi2SetInteger(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const c_int,
+) -> Fmi2Status {
+    run(c, Function::SetInteger, |inst, _| {
+        inst.set_integer(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?)
+    })
 }
 
 #[unsafe(no_mangle)]
@@ -322,7 +375,12 @@ pub extern "C" fn fmi2SetBoolean(
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String) -> Fmi2Status {
+pub extern "C" fn fmi2SetString(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2String,
+) -> Fmi2Status {
     run(c, Function::SetString, |inst, _| {
         slice(value, nvr, "value")?;
         inst.no_variables_of("String", slice(vr, nvr, "vr")?)
@@ -336,7 +394,9 @@ fn known_state(states: &HashSet<usize>, s: Fmi2FmuState) -> Outcome<&'static mut
         return Err(Fault::refuse("FMUstate is a null pointer"));
     }
     if !states.contains(&(s as usize)) {
-        return Err(Fault::refuse("FMUstate was not created by this instance, or was already freed"));
+        return Err(Fault::refuse(
+            "FMUstate was not created by this instance, or was already freed",
+        ));
     }
     // SAFETY: the pointer is live and owned by this instance (it is in the set).
     Ok(unsafe { &mut *(s as *mut Snapshot<Model>) })
@@ -387,7 +447,11 @@ pub extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+pub extern "C" fn fmi2SerializedFMUstateSize(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    size: *mut usize,
+) -> Fmi2Status {
     run(c, Function::SerializedFmuStateSize, |inst, states| {
         let size = out(size, "size")?;
         *size = inst.serialize(known_state(states, state)?)?.len();
@@ -396,7 +460,12 @@ pub extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuSta
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, bytes: *mut c_char, size: usize) -> Fmi2Status {
+pub extern "C" fn fmi2SerializeFMUstate(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    bytes: *mut c_char,
+    size: usize,
+) -> Fmi2Status {
     run(c, Function::SerializeFmuState, |inst, states| {
         let blob = inst.serialize(known_state(states, state)?)?;
         if size != blob.len() {
@@ -444,7 +513,9 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
     _dv_unknown: *mut f64,
 ) -> Fmi2Status {
     run(c, Function::GetDirectionalDerivative, |_, _| {
-        unsupported("directional derivatives are not provided (providesDirectionalDerivative is false)")
+        unsupported(
+            "directional derivatives are not provided (providesDirectionalDerivative is false)",
+        )
     })
 }
 
@@ -452,11 +523,16 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
-    run(c, Function::EnterEventMode, |inst, _| inst.enter_event_mode())
+    run(c, Function::EnterEventMode, |inst, _| {
+        inst.enter_event_mode()
+    })
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, event_info: *mut EventInfo) -> Fmi2Status {
+pub extern "C" fn fmi2NewDiscreteStates(
+    c: Fmi2Component,
+    event_info: *mut EventInfo,
+) -> Fmi2Status {
     run(c, Function::NewDiscreteStates, |inst, _| {
         let info = out(event_info, "fmi2EventInfo")?;
         let e = inst.new_discrete_states()?;
@@ -475,7 +551,9 @@ pub extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, event_info: *mut Event
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2Status {
-    run(c, Function::EnterContinuousTimeMode, |inst, _| inst.enter_continuous_time_mode())
+    run(c, Function::EnterContinuousTimeMode, |inst, _| {
+        inst.enter_continuous_time_mode()
+    })
 }
 
 #[unsafe(no_mangle)]
@@ -500,28 +578,54 @@ pub extern "C" fn fmi2SetTime(c: Fmi2Component, time: f64) -> Fmi2Status {
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2SetContinuousStates(c: Fmi2Component, x: *const f64, nx: usize) -> Fmi2Status {
-    run(c, Function::SetContinuousStates, |inst, _| inst.set_continuous_states(slice(x, nx, "x")?))
+pub extern "C" fn fmi2SetContinuousStates(
+    c: Fmi2Component,
+    x: *const f64,
+    nx: usize,
+) -> Fmi2Status {
+    run(c, Function::SetContinuousStates, |inst, _| {
+        inst.set_continuous_states(slice(x, nx, "x")?)
+    })
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetDerivatives(c: Fmi2Component, derivatives: *mut f64, nx: usize) -> Fmi2Status {
-    run(c, Function::GetDerivatives, |inst, _| inst.derivatives(slice_mut(derivatives, nx, "derivatives")?))
+pub extern "C" fn fmi2GetDerivatives(
+    c: Fmi2Component,
+    derivatives: *mut f64,
+    nx: usize,
+) -> Fmi2Status {
+    run(c, Function::GetDerivatives, |inst, _| {
+        inst.derivatives(slice_mut(derivatives, nx, "derivatives")?)
+    })
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetEventIndicators(c: Fmi2Component, indicators: *mut f64, ni: usize) -> Fmi2Status {
-    run(c, Function::GetEventIndicators, |inst, _| inst.event_indicators(slice_mut(indicators, ni, "eventIndicators")?))
+pub extern "C" fn fmi2GetEventIndicators(
+    c: Fmi2Component,
+    indicators: *mut f64,
+    ni: usize,
+) -> Fmi2Status {
+    run(c, Function::GetEventIndicators, |inst, _| {
+        inst.event_indicators(slice_mut(indicators, ni, "eventIndicators")?)
+    })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetContinuousStates(c: Fmi2Component, x: *mut f64, nx: usize) -> Fmi2Status {
-    run(c, Function::GetContinuousStates, |inst, _| inst.continuous_states(slice_mut(x, nx, "x")?))
+    run(c, Function::GetContinuousStates, |inst, _| {
+        inst.continuous_states(slice_mut(x, nx, "x")?)
+    })
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetNominalsOfContinuousStates(c: Fmi2Component, x_nominal: *mut f64, nx: usize) -> Fmi2Status {
-    run(c, Function::GetNominalsOfContinuousStates, |inst, _| inst.nominals(slice_mut(x_nominal, nx, "x_nominal")?))
+pub extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: Fmi2Component,
+    x_nominal: *mut f64,
+    nx: usize,
+) -> Fmi2Status {
+    run(c, Function::GetNominalsOfContinuousStates, |inst, _| {
+        inst.nominals(slice_mut(x_nominal, nx, "x_nominal")?)
+    })
 }
 
 // Co-Simulation.
@@ -559,19 +663,27 @@ pub extern "C" fn fmi2DoStep(
     communication_step_size: f64,
     _no_set_fmu_state_prior_to_current_point: Fmi2Boolean,
 ) -> Fmi2Status {
-    run(c, Function::DoStep, |inst, _| inst.do_step(current_communication_point, communication_step_size))
+    run(c, Function::DoStep, |inst, _| {
+        inst.do_step(current_communication_point, communication_step_size)
+    })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
-    run(c, Function::CancelStep, |_, _| unsupported("steps are synchronous: there is nothing to cancel"))
+    run(c, Function::CancelStep, |_, _| {
+        unsupported("steps are synchronous: there is nothing to cancel")
+    })
 }
 
 const FMI2_LAST_SUCCESSFUL_TIME: c_int = 2;
 const FMI2_TERMINATED: c_int = 3;
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetStatus(c: Fmi2Component, _kind: c_int, value: *mut Fmi2Status) -> Fmi2Status {
+pub extern "C" fn fmi2GetStatus(
+    c: Fmi2Component,
+    _kind: c_int,
+    value: *mut Fmi2Status,
+) -> Fmi2Status {
     run(c, Function::GetStatus, |_, _| {
         out(value, "value")?;
         unsupported("fmi2GetStatus: steps are synchronous, there is no pending status")
@@ -591,7 +703,11 @@ pub extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut f
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, _kind: c_int, value: *mut c_int) -> Fmi2Status {
+pub extern "C" fn fmi2GetIntegerStatus(
+    c: Fmi2Component,
+    _kind: c_int,
+    value: *mut c_int,
+) -> Fmi2Status {
     run(c, Function::GetIntegerStatus, |_, _| {
         out(value, "value")?;
         unsupported("fmi2GetIntegerStatus: no integer status is defined")
@@ -599,7 +715,11 @@ pub extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, _kind: c_int, value: *m
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
+pub extern "C" fn fmi2GetBooleanStatus(
+    c: Fmi2Component,
+    kind: c_int,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
     run(c, Function::GetBooleanStatus, |_, _| {
         let value = out(value, "value")?;
         if kind != FMI2_TERMINATED {
@@ -611,7 +731,11 @@ pub extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mu
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetStringStatus(c: Fmi2Component, _kind: c_int, value: *mut Fmi2String) -> Fmi2Status {
+pub extern "C" fn fmi2GetStringStatus(
+    c: Fmi2Component,
+    _kind: c_int,
+    value: *mut Fmi2String,
+) -> Fmi2Status {
     run(c, Function::GetStringStatus, |_, _| {
         out(value, "value")?;
         unsupported("fmi2GetStringStatus: steps are synchronous, there is no pending status")

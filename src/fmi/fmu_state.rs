@@ -36,8 +36,10 @@ fn take_u64(bytes: &mut &[u8], what: &str) -> Result<u64, String> {
 
 /// Serializes `value` into a blob that only an FMU of the same `identity` accepts.
 pub fn encode<T: Serialize>(identity: &str, value: &T) -> Result<Vec<u8>, String> {
-    let payload = postcard::to_allocvec(value).map_err(|e| format!("cannot serialize the FMU state: {e}"))?;
-    let identity_len = u32::try_from(identity.len()).map_err(|_| "identity too long".to_string())?;
+    let payload =
+        postcard::to_allocvec(value).map_err(|e| format!("cannot serialize the FMU state: {e}"))?;
+    let identity_len =
+        u32::try_from(identity.len()).map_err(|_| "identity too long".to_string())?;
     let mut out = Vec::with_capacity(payload.len() + identity.len() + 32);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
@@ -58,7 +60,9 @@ pub fn decode<T: DeserializeOwned>(identity: &str, blob: &[u8]) -> Result<T, Str
     }
     let format = take_u32(&mut rest, "format version")?;
     if format != FORMAT_VERSION {
-        return Err(format!("serialized FMU state has format version {format}, expected {FORMAT_VERSION}"));
+        return Err(format!(
+            "serialized FMU state has format version {format}, expected {FORMAT_VERSION}"
+        ));
     }
     let identity_len = take_u32(&mut rest, "identity length")? as usize;
     if identity_len != identity.len() {
@@ -82,8 +86,8 @@ pub fn decode<T: DeserializeOwned>(identity: &str, blob: &[u8]) -> Result<T, Str
     if actual != expected {
         return Err("serialized FMU state is corrupt (checksum mismatch)".into());
     }
-    let (value, unread) =
-        postcard::take_from_bytes::<T>(payload).map_err(|e| format!("serialized FMU state does not decode: {e}"))?;
+    let (value, unread) = postcard::take_from_bytes::<T>(payload)
+        .map_err(|e| format!("serialized FMU state does not decode: {e}"))?;
     if !unread.is_empty() {
         return Err("serialized FMU state has trailing bytes".into());
     }
@@ -101,10 +105,16 @@ mod tests {
         assert_eq!(decode::<(f64, Vec<u32>, String)>("id 1", &blob), Ok(value));
         assert!(decode::<(f64, Vec<u32>, String)>("id 2", &blob).is_err());
         for n in 0..blob.len() {
-            assert!(decode::<(f64, Vec<u32>, String)>("id 1", &blob[..n]).is_err(), "truncated at {n}");
+            assert!(
+                decode::<(f64, Vec<u32>, String)>("id 1", &blob[..n]).is_err(),
+                "truncated at {n}"
+            );
             let mut spoiled = blob.clone();
             spoiled[n] ^= 0x40;
-            assert!(decode::<(f64, Vec<u32>, String)>("id 1", &spoiled).is_err(), "altered at {n}");
+            assert!(
+                decode::<(f64, Vec<u32>, String)>("id 1", &spoiled).is_err(),
+                "altered at {n}"
+            );
         }
     }
 }

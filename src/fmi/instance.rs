@@ -36,12 +36,20 @@ pub struct Fault {
 impl Fault {
     /// A refusal before anything changed: the instance stays as it was.
     pub fn refuse(message: impl Into<String>) -> Self {
-        Fault { status: Status::Error, message: message.into(), poisons: false }
+        Fault {
+            status: Status::Error,
+            message: message.into(),
+            poisons: false,
+        }
     }
 
     /// A failure that leaves the instance in the error state.
     pub fn error(message: impl Into<String>) -> Self {
-        Fault { status: Status::Error, message: message.into(), poisons: true }
+        Fault {
+            status: Status::Error,
+            message: message.into(),
+            poisons: true,
+        }
     }
 }
 
@@ -64,7 +72,10 @@ pub struct EventInfo {
 
 /// Everything an FMU state captures: the instance's FMI data and the model.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(bound(serialize = "M: Serialize", deserialize = "M: serde::de::DeserializeOwned"))]
+#[serde(bound(
+    serialize = "M: Serialize",
+    deserialize = "M: serde::de::DeserializeOwned"
+))]
 pub struct Snapshot<M> {
     kind: Kind,
     state: MachineState,
@@ -139,7 +150,11 @@ impl<M: FmiModel> Instance<M> {
     pub fn call(&mut self, f: Function, body: impl FnOnce(&mut Self) -> Outcome<Status>) -> Status {
         let rule = f.rule();
         if self.log_enabled(Category::All) {
-            self.log(Status::Ok, Category::All, &format!("{} in state {}", rule.name, self.state.name()));
+            self.log(
+                Status::Ok,
+                Category::All,
+                &format!("{} in state {}", rule.name, self.state.name()),
+            );
         }
         let interface_ok = match (rule.interface, self.kind) {
             (Interface::Common, _) => true,
@@ -148,7 +163,10 @@ impl<M: FmiModel> Instance<M> {
             _ => false,
         };
         if !interface_ok {
-            let message = format!("{}: not available in {:?} (this instance is {:?})", rule.name, rule.interface, self.kind);
+            let message = format!(
+                "{}: not available in {:?} (this instance is {:?})",
+                rule.name, rule.interface, self.kind
+            );
             self.log(Status::Error, Category::StatusError, &message);
             return Status::Error;
         }
@@ -160,8 +178,16 @@ impl<M: FmiModel> Instance<M> {
         match body(self) {
             Ok(status) => status,
             Err(fault) => {
-                let category = if fault.status == Status::Fatal { Category::StatusFatal } else { Category::StatusError };
-                self.log(fault.status, category, &format!("{}: {}", rule.name, fault.message));
+                let category = if fault.status == Status::Fatal {
+                    Category::StatusFatal
+                } else {
+                    Category::StatusError
+                };
+                self.log(
+                    fault.status,
+                    category,
+                    &format!("{}: {}", rule.name, fault.message),
+                );
                 if fault.status == Status::Fatal {
                     self.state = MachineState::Fatal;
                 } else if fault.poisons {
@@ -175,7 +201,11 @@ impl<M: FmiModel> Instance<M> {
     /// After a panic was caught in an entry point: nothing about the instance can be trusted.
     pub fn fatal(&mut self, what: &str) {
         self.state = MachineState::Fatal;
-        self.log(Status::Fatal, Category::StatusFatal, &format!("{what}: internal error (panic); the instance is lost"));
+        self.log(
+            Status::Fatal,
+            Category::StatusFatal,
+            &format!("{what}: internal error (panic); the instance is lost"),
+        );
     }
 
     pub fn set_debug_logging(&mut self, on: bool, names: &[&str]) -> Outcome<Status> {
@@ -185,18 +215,27 @@ impl<M: FmiModel> Instance<M> {
 
     // Life cycle.
 
-    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Outcome<Status> {
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Outcome<Status> {
         if !start.is_finite() {
             return Err(Fault::refuse(format!("start time {start} is not finite")));
         }
         if let Some(stop) = stop {
             if !(stop.is_finite() && stop >= start) {
-                return Err(Fault::refuse(format!("stop time {stop} is not a finite time at or after the start {start}")));
+                return Err(Fault::refuse(format!(
+                    "stop time {stop} is not a finite time at or after the start {start}"
+                )));
             }
         }
         if let Some(tol) = tolerance {
             if !(tol.is_finite() && tol > 0.0) {
-                return Err(Fault::refuse(format!("tolerance {tol} is not a positive finite number")));
+                return Err(Fault::refuse(format!(
+                    "tolerance {tol} is not a positive finite number"
+                )));
             }
         }
         self.start_time = start;
@@ -211,7 +250,9 @@ impl<M: FmiModel> Instance<M> {
     }
 
     pub fn exit_initialization_mode(&mut self) -> Outcome<Status> {
-        self.model.initialize(self.time).map_err(|e| Fault::error(e.0))?;
+        self.model
+            .initialize(self.time)
+            .map_err(|e| Fault::error(e.0))?;
         self.state = match self.kind {
             Kind::ModelExchange => MachineState::EventMode,
             Kind::CoSimulation => MachineState::StepComplete,
@@ -239,17 +280,29 @@ impl<M: FmiModel> Instance<M> {
         M::variables()
             .iter()
             .find(|v| v.ty == ty && v.vr == vr)
-            .ok_or_else(|| Fault::refuse(format!("no {} variable has value reference {vr}", ty.name())))
+            .ok_or_else(|| {
+                Fault::refuse(format!(
+                    "no {} variable has value reference {vr}",
+                    ty.name()
+                ))
+            })
     }
 
     /// Whether a variable may be set in the current state (FMI 2.0 §2.2.7, table of setters).
     fn check_settable(&self, v: &Variable) -> Outcome {
-        let before_init = matches!(self.state, MachineState::Instantiated | MachineState::InitializationMode);
+        let before_init = matches!(
+            self.state,
+            MachineState::Instantiated | MachineState::InitializationMode
+        );
         let ok = match (v.causality, v.variability) {
             (Causality::Input, _) => true,
             (Causality::Parameter, Variability::Fixed) => before_init,
             (Causality::Parameter, Variability::Tunable) => {
-                before_init || matches!(self.state, MachineState::EventMode | MachineState::StepComplete)
+                before_init
+                    || matches!(
+                        self.state,
+                        MachineState::EventMode | MachineState::StepComplete
+                    )
             }
             _ => before_init && v.initial == Initial::Exact,
         };
@@ -257,13 +310,19 @@ impl<M: FmiModel> Instance<M> {
             return Ok(());
         }
         let why = match (v.causality, v.variability) {
-            (Causality::Parameter, Variability::Fixed) => "a fixed parameter can only be set before fmi2ExitInitializationMode",
+            (Causality::Parameter, Variability::Fixed) => {
+                "a fixed parameter can only be set before fmi2ExitInitializationMode"
+            }
             (Causality::Local, _) if v.initial == Initial::Exact => {
                 "a start value can only be set before fmi2ExitInitializationMode (ME: use fmi2SetContinuousStates)"
             }
             _ => "it is computed by the FMU",
         };
-        Err(Fault::refuse(format!("cannot set {} in state {}: {why}", v.name, self.state.name())))
+        Err(Fault::refuse(format!(
+            "cannot set {} in state {}: {why}",
+            v.name,
+            self.state.name()
+        )))
     }
 
     pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> Outcome<Status> {
@@ -289,9 +348,14 @@ impl<M: FmiModel> Instance<M> {
             let v = self.lookup(VarType::Real, *vr)?;
             self.check_settable(v)?;
             if !value.is_finite() {
-                return Err(Fault::refuse(format!("{} = {value} is not a finite number", v.name)));
+                return Err(Fault::refuse(format!(
+                    "{} = {value} is not a finite number",
+                    v.name
+                )));
             }
-            model.set_real(v.key, *value).map_err(|e| Fault::refuse(format!("{}: {}", v.name, e.0)))?;
+            model
+                .set_real(v.key, *value)
+                .map_err(|e| Fault::refuse(format!("{}: {}", v.name, e.0)))?;
         }
         self.model = model;
         Ok(Status::Ok)
@@ -312,7 +376,9 @@ impl<M: FmiModel> Instance<M> {
     pub fn no_variables_of(&self, ty: &str, vrs: &[u32]) -> Outcome<Status> {
         match vrs.first() {
             None => Ok(Status::Ok),
-            Some(vr) => Err(Fault::refuse(format!("no {ty} variable has value reference {vr}"))),
+            Some(vr) => Err(Fault::refuse(format!(
+                "no {ty} variable has value reference {vr}"
+            ))),
         }
     }
 
@@ -330,7 +396,10 @@ impl<M: FmiModel> Instance<M> {
 
     pub fn restore(&mut self, s: &Snapshot<M>) -> Outcome<Status> {
         if s.kind != self.kind {
-            return Err(Fault::refuse(format!("the FMU state is of a {:?} instance, this is {:?}", s.kind, self.kind)));
+            return Err(Fault::refuse(format!(
+                "the FMU state is of a {:?} instance, this is {:?}",
+                s.kind, self.kind
+            )));
         }
         self.state = s.state;
         self.time = s.time;
@@ -350,7 +419,10 @@ impl<M: FmiModel> Instance<M> {
     pub fn deserialize(&self, blob: &[u8]) -> Outcome<Snapshot<M>> {
         let s: Snapshot<M> = fmu_state::decode(&self.identity(), blob).map_err(Fault::refuse)?;
         if s.kind != self.kind {
-            return Err(Fault::refuse(format!("the FMU state is of a {:?} instance, this is {:?}", s.kind, self.kind)));
+            return Err(Fault::refuse(format!(
+                "the FMU state is of a {:?} instance, this is {:?}",
+                s.kind, self.kind
+            )));
         }
         Ok(s)
     }
@@ -376,20 +448,28 @@ impl<M: FmiModel> Instance<M> {
     }
 
     pub fn new_discrete_states(&mut self) -> Outcome<EventInfo> {
-        let outcome = self.model.event_update(self.time).map_err(|e| Fault::error(e.0))?;
+        let outcome = self
+            .model
+            .event_update(self.time)
+            .map_err(|e| Fault::error(e.0))?;
         if self.log_enabled(Category::Events) {
             for m in &outcome.messages {
                 self.log(Status::Ok, Category::Events, m);
             }
         }
-        Ok(EventInfo { values_changed: outcome.states_changed, ..EventInfo::default() })
+        Ok(EventInfo {
+            values_changed: outcome.states_changed,
+            ..EventInfo::default()
+        })
     }
 
     fn check_len(&self, n: usize, expected: usize, what: &str) -> Outcome {
         if n == expected {
             Ok(())
         } else {
-            Err(Fault::refuse(format!("{what}: got {n} elements, this FMU has {expected}")))
+            Err(Fault::refuse(format!(
+                "{what}: got {n} elements, this FMU has {expected}"
+            )))
         }
     }
 
@@ -427,7 +507,9 @@ impl<M: FmiModel> Instance<M> {
 
     pub fn do_step(&mut self, current: f64, h: f64) -> Outcome<Status> {
         if !h.is_finite() || h <= 0.0 {
-            return Err(Fault::refuse(format!("communication step size {h} is not a positive finite number")));
+            return Err(Fault::refuse(format!(
+                "communication step size {h} is not a positive finite number"
+            )));
         }
         if !current.is_finite() || !same_time(current, self.time) {
             return Err(Fault::refuse(format!(
@@ -438,11 +520,16 @@ impl<M: FmiModel> Instance<M> {
         let target = current + h;
         if let Some(stop) = self.stop_time {
             if target > stop && !same_time(target, stop) {
-                return Err(Fault::refuse(format!("a step to {target} goes past the declared stop time {stop}")));
+                return Err(Fault::refuse(format!(
+                    "a step to {target} goes past the declared stop time {stop}"
+                )));
             }
         }
         let target = target.max(self.time);
-        let events = self.model.do_step(self.time, target).map_err(|e| Fault::error(e.0))?;
+        let events = self
+            .model
+            .do_step(self.time, target)
+            .map_err(|e| Fault::error(e.0))?;
         self.time = target;
         if self.log_enabled(Category::Events) {
             for m in &events {

@@ -6,10 +6,19 @@ use std::ffi::{CString, c_char, c_int, c_void};
 
 /// The categories declared in `modelDescription.xml`, in the order of [`Category`].
 pub const CATEGORIES: [(&str, &str); 5] = [
-    ("logEvents", "Impacts, bypasses, releases and the steps that contain them"),
+    (
+        "logEvents",
+        "Impacts, bypasses, releases and the steps that contain them",
+    ),
     ("logStatusWarning", "Calls that return fmi2Warning"),
-    ("logStatusError", "Calls that return fmi2Error (on unless switched off)"),
-    ("logStatusFatal", "Calls that return fmi2Fatal (on unless switched off)"),
+    (
+        "logStatusError",
+        "Calls that return fmi2Error (on unless switched off)",
+    ),
+    (
+        "logStatusFatal",
+        "Calls that return fmi2Fatal (on unless switched off)",
+    ),
     ("logAll", "Every call into the FMU"),
 ];
 
@@ -52,16 +61,24 @@ fn c_string(text: &str) -> CString {
 }
 
 impl Logger {
-    /// Errors and fatal errors are on from the start; debug categories follow `logging_on`.
-    pub fn new(callback: Option<LoggerFn>, environment: *mut c_void, instance_name: &str, logging_on: bool) -> Self {
+    /// Errors, fatal errors and warnings are on from the start; `logging_on` adds `logEvents`.
+    /// `logAll` (a line per call) is on only when asked for by name in `fmi2SetDebugLogging`.
+    pub fn new(
+        callback: Option<LoggerFn>,
+        environment: *mut c_void,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
         let mut logger = Self {
             callback,
             environment,
             instance_name: c_string(instance_name),
-            enabled: Category::StatusError.bit() | Category::StatusFatal.bit() | Category::StatusWarning.bit(),
+            enabled: Category::StatusError.bit()
+                | Category::StatusFatal.bit()
+                | Category::StatusWarning.bit(),
         };
         if logging_on {
-            logger.enabled |= Category::Events.bit() | Category::All.bit();
+            logger.enabled |= Category::Events.bit();
         }
         logger
     }
@@ -99,7 +116,9 @@ impl Logger {
         if !self.is_enabled(category) {
             return;
         }
-        let Some(callback) = self.callback else { return };
+        let Some(callback) = self.callback else {
+            return;
+        };
         let message = c_string(message);
         let category = c_string(category.name());
         // SAFETY: the importer gave us this callback for this purpose; every pointer is a valid

@@ -9,7 +9,13 @@
 //! - [`fmi2`]: the 44 `extern "C"` functions of `fmi2Functions.h`.
 //!
 //! The physics is reached only through `crate::model` and `crate::sim`: this layer computes none.
-#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::todo, clippy::unimplemented)]
+#![deny(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::todo,
+    clippy::unimplemented
+)]
 
 pub mod fmi2;
 pub mod fmu_state;

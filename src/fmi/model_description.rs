@@ -33,7 +33,10 @@ pub fn number(x: f64) -> String {
 fn dependencies(deps: &[Var]) -> String {
     let mut idx: Vec<usize> = deps.iter().filter_map(|&k| index(k)).collect();
     idx.sort_unstable();
-    idx.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
+    idx.iter()
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 fn write_variable<W: io::Write>(w: &mut Writer<W>, v: &Variable) -> io::Result<()> {
@@ -51,7 +54,10 @@ fn write_variable<W: io::Write>(w: &mut Writer<W>, v: &Variable) -> io::Result<(
     el.write_inner_content(|w| {
         let mut attrs: Vec<(&str, String)> = Vec::new();
         if let Role::Derivative(of) = v.role {
-            attrs.push(("derivative", index(of).map(|i| i.to_string()).unwrap_or_default()));
+            attrs.push((
+                "derivative",
+                index(of).map(|i| i.to_string()).unwrap_or_default(),
+            ));
         }
         if v.initial.has_start() {
             if let Some(start) = v.start {
@@ -73,11 +79,18 @@ fn write_variable<W: io::Write>(w: &mut Writer<W>, v: &Variable) -> io::Result<(
     Ok(())
 }
 
-fn write_unknowns<W: io::Write>(w: &mut Writer<W>, tag: &str, rows: &[&Variable], with_deps: bool) -> io::Result<()> {
+fn write_unknowns<W: io::Write>(
+    w: &mut Writer<W>,
+    tag: &str,
+    rows: &[&Variable],
+    with_deps: bool,
+) -> io::Result<()> {
     w.create_element(tag).write_inner_content(|w| {
         for v in rows {
             let i = index(v.key).map(|i| i.to_string()).unwrap_or_default();
-            let mut el = w.create_element("Unknown").with_attribute(("index", i.as_str()));
+            let mut el = w
+                .create_element("Unknown")
+                .with_attribute(("index", i.as_str()));
             let deps = v.depends_on.filter(|_| with_deps).map(dependencies);
             if let Some(d) = &deps {
                 el = el.with_attribute(("dependencies", d.as_str()));
@@ -167,12 +180,21 @@ fn generate(guid: &str) -> io::Result<String> {
 fn fnv1a_128(bytes: &[u8]) -> u128 {
     const OFFSET: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
     const PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013b;
-    bytes.iter().fold(OFFSET, |h, &b| (h ^ u128::from(b)).wrapping_mul(PRIME))
+    bytes
+        .iter()
+        .fold(OFFSET, |h, &b| (h ^ u128::from(b)).wrapping_mul(PRIME))
 }
 
 fn guid_of(hash: u128) -> String {
     let h = format!("{hash:032x}");
-    format!("{{{}-{}-{}-{}-{}}}", &h[0..8], &h[8..12], &h[12..16], &h[16..20], &h[20..32])
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &h[0..8],
+        &h[8..12],
+        &h[12..16],
+        &h[16..20],
+        &h[20..32]
+    )
 }
 
 /// The guid: the hash of the description generated with a placeholder guid.
@@ -191,5 +213,7 @@ pub fn model_description() -> io::Result<String> {
 
 /// The variables that have a start value in the XML (for documentation and tests).
 pub fn variables_with_start() -> impl Iterator<Item = &'static Variable> {
-    VARIABLES.iter().filter(|v| v.initial != Initial::Calculated && v.start.is_some())
+    VARIABLES
+        .iter()
+        .filter(|v| v.initial != Initial::Calculated && v.start.is_some())
 }

@@ -55,7 +55,8 @@ const STEP_CANCELED: u32 = S::StepCanceled as u32;
 const TERMINATED: u32 = S::Terminated as u32;
 const ERROR: u32 = S::Error as u32;
 
-const GET: u32 = INIT | EVENT | CONT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+const GET: u32 =
+    INIT | EVENT | CONT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
 
 /// Which interface a function belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -119,7 +120,11 @@ pub struct Rule {
 }
 
 const fn rule(name: &'static str, interface: Interface, allowed: u32) -> Rule {
-    Rule { name, interface, allowed }
+    Rule {
+        name,
+        interface,
+        allowed,
+    }
 }
 
 impl Function {
@@ -133,16 +138,36 @@ impl Function {
             F::SetupExperiment => rule("fmi2SetupExperiment", C, INSTANTIATED),
             F::EnterInitializationMode => rule("fmi2EnterInitializationMode", C, INSTANTIATED),
             F::ExitInitializationMode => rule("fmi2ExitInitializationMode", C, INIT),
-            F::Terminate => rule("fmi2Terminate", C, EVENT | CONT | STEP_COMPLETE | STEP_FAILED),
+            F::Terminate => rule(
+                "fmi2Terminate",
+                C,
+                EVENT | CONT | STEP_COMPLETE | STEP_FAILED,
+            ),
             F::Reset => rule("fmi2Reset", C, ANY),
             F::GetReal => rule("fmi2GetReal", C, GET),
             F::GetInteger => rule("fmi2GetInteger", C, GET),
             F::GetBoolean => rule("fmi2GetBoolean", C, GET),
             F::GetString => rule("fmi2GetString", C, GET),
-            F::SetReal => rule("fmi2SetReal", C, INSTANTIATED | INIT | EVENT | CONT | STEP_COMPLETE),
-            F::SetInteger => rule("fmi2SetInteger", C, INSTANTIATED | INIT | EVENT | STEP_COMPLETE),
-            F::SetBoolean => rule("fmi2SetBoolean", C, INSTANTIATED | INIT | EVENT | STEP_COMPLETE),
-            F::SetString => rule("fmi2SetString", C, INSTANTIATED | INIT | EVENT | STEP_COMPLETE),
+            F::SetReal => rule(
+                "fmi2SetReal",
+                C,
+                INSTANTIATED | INIT | EVENT | CONT | STEP_COMPLETE,
+            ),
+            F::SetInteger => rule(
+                "fmi2SetInteger",
+                C,
+                INSTANTIATED | INIT | EVENT | STEP_COMPLETE,
+            ),
+            F::SetBoolean => rule(
+                "fmi2SetBoolean",
+                C,
+                INSTANTIATED | INIT | EVENT | STEP_COMPLETE,
+            ),
+            F::SetString => rule(
+                "fmi2SetString",
+                C,
+                INSTANTIATED | INIT | EVENT | STEP_COMPLETE,
+            ),
             F::GetFmuState => rule("fmi2GetFMUstate", C, ANY),
             F::SetFmuState => rule("fmi2SetFMUstate", C, ANY),
             F::FreeFmuState => rule("fmi2FreeFMUstate", C, ANY),
@@ -158,14 +183,26 @@ impl Function {
             // Also in event mode (Reference-FMUs issue #618).
             F::SetContinuousStates => rule("fmi2SetContinuousStates", Me, EVENT | CONT),
             F::GetDerivatives => rule("fmi2GetDerivatives", Me, EVENT | CONT | TERMINATED | ERROR),
-            F::GetEventIndicators => rule("fmi2GetEventIndicators", Me, INIT | EVENT | CONT | TERMINATED | ERROR),
-            F::GetContinuousStates => rule("fmi2GetContinuousStates", Me, INIT | EVENT | CONT | TERMINATED | ERROR),
+            F::GetEventIndicators => rule(
+                "fmi2GetEventIndicators",
+                Me,
+                INIT | EVENT | CONT | TERMINATED | ERROR,
+            ),
+            F::GetContinuousStates => rule(
+                "fmi2GetContinuousStates",
+                Me,
+                INIT | EVENT | CONT | TERMINATED | ERROR,
+            ),
             F::GetNominalsOfContinuousStates => rule(
                 "fmi2GetNominalsOfContinuousStates",
                 Me,
                 INSTANTIATED | EVENT | CONT | TERMINATED | ERROR,
             ),
-            F::SetRealInputDerivatives => rule("fmi2SetRealInputDerivatives", Cs, INSTANTIATED | INIT | STEP_COMPLETE),
+            F::SetRealInputDerivatives => rule(
+                "fmi2SetRealInputDerivatives",
+                Cs,
+                INSTANTIATED | INIT | STEP_COMPLETE,
+            ),
             F::GetRealOutputDerivatives => rule(
                 "fmi2GetRealOutputDerivatives",
                 Cs,
@@ -173,8 +210,16 @@ impl Function {
             ),
             F::DoStep => rule("fmi2DoStep", Cs, STEP_COMPLETE),
             F::CancelStep => rule("fmi2CancelStep", Cs, STEP_IN_PROGRESS),
-            F::GetStatus => rule("fmi2GetStatus", Cs, STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED),
-            F::GetRealStatus => rule("fmi2GetRealStatus", Cs, STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED),
+            F::GetStatus => rule(
+                "fmi2GetStatus",
+                Cs,
+                STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED,
+            ),
+            F::GetRealStatus => rule(
+                "fmi2GetRealStatus",
+                Cs,
+                STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED,
+            ),
             F::GetIntegerStatus => rule(
                 "fmi2GetIntegerStatus",
                 Cs,

@@ -8,7 +8,9 @@ use serde::{Deserialize, Serialize};
 use super::model_interface::{EventOutcome, FmiModel, Kind, ModelError};
 use super::variables::{self, Var, Variable};
 use crate::model::{LIFT, PRESSURE, ReliefValve, State, VELOCITY, ValveParams, flight, params};
-use crate::sim::{Event, EventKind, HybridModel, ImpactPolicy, Mode, SimOptions, Simulator, events};
+use crate::sim::{
+    Event, EventKind, HybridModel, ImpactPolicy, Mode, SimOptions, Simulator, events,
+};
 use crate::solver::Tolerances;
 
 /// Number of continuous states and of event indicators.
@@ -82,7 +84,9 @@ fn saturating_i32(n: u64) -> i32 {
 
 impl ValveFmu {
     fn valve(&self) -> ReliefValve {
-        ReliefValve { params: self.params }
+        ReliefValve {
+            params: self.params,
+        }
     }
 
     fn field(&self) -> State<3> {
@@ -230,8 +234,14 @@ impl FmiModel for ValveFmu {
                 Ok(())
             }
             Var::Rtol | Var::Atol => {
-                let (rtol, atol) = if key == Var::Rtol { (value, self.atol) } else { (self.rtol, value) };
-                Tolerances { rtol, atol }.validate().map_err(|e| ModelError(format!("{key:?}: {e}")))?;
+                let (rtol, atol) = if key == Var::Rtol {
+                    (value, self.atol)
+                } else {
+                    (self.rtol, value)
+                };
+                Tolerances { rtol, atol }
+                    .validate()
+                    .map_err(|e| ModelError(format!("{key:?}: {e}")))?;
                 (self.rtol, self.atol) = (rtol, atol);
                 Ok(())
             }
@@ -271,7 +281,10 @@ impl FmiModel for ValveFmu {
 
     fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), ModelError> {
         if let Some(bad) = x.iter().position(|v| !v.is_finite()) {
-            return Err(ModelError(format!("continuous state {bad} = {} is not finite", x[bad])));
+            return Err(ModelError(format!(
+                "continuous state {bad} = {} is not finite",
+                x[bad]
+            )));
         }
         self.y.copy_from_slice(x);
         Ok(())
@@ -328,21 +341,21 @@ impl FmiModel for ValveFmu {
             }
         }
         valve_check(&self.valve(), &self.y)?;
-        outcome.states_changed = self.y.iter().zip(before.iter()).any(|(a, b)| a.to_bits() != b.to_bits());
+        outcome.states_changed = self
+            .y
+            .iter()
+            .zip(before.iter())
+            .any(|(a, b)| a.to_bits() != b.to_bits());
         Ok(outcome)
     }
 
-    fn do_step(&mut self, from: f64, to: f64) -> Result<Vec<String>, ModelError> {
-        let q = self.params.q;
+    fn do_step(&mut self, _from: f64, to: f64) -> Result<Vec<String>, ModelError> {
+        let params = self.params;
         let Some(sim) = self.sim.as_mut() else {
             return Err(ModelError("the simulator is not initialized".into()));
         };
-        let _ = from;
-        if sim.model().params.q.to_bits() != q.to_bits() {
-            let mut valve = *sim.model();
-            valve.params.q = q;
-            sim.set_model(valve);
-        }
+        // An input set between steps (equal values change nothing: see `set_model`).
+        sim.set_model(ReliefValve { params });
         let mut events: Vec<Event<3>> = Vec::new();
         let result = sim.advance_to(to, &mut events);
         self.sync_from_sim();

@@ -154,7 +154,13 @@ const BASE: Variable = Variable {
     description: "",
 };
 
-const fn parameter(key: Var, name: &'static str, vr: u32, start: f64, description: &'static str) -> Variable {
+const fn parameter(
+    key: Var,
+    name: &'static str,
+    vr: u32,
+    start: f64,
+    description: &'static str,
+) -> Variable {
     Variable {
         key,
         name,
@@ -168,7 +174,14 @@ const fn parameter(key: Var, name: &'static str, vr: u32, start: f64, descriptio
     }
 }
 
-const fn state(key: Var, name: &'static str, vr: u32, start: f64, nominal: f64, description: &'static str) -> Variable {
+const fn state(
+    key: Var,
+    name: &'static str,
+    vr: u32,
+    start: f64,
+    nominal: f64,
+    description: &'static str,
+) -> Variable {
     Variable {
         key,
         name,
@@ -221,9 +234,27 @@ const fn counter(key: Var, name: &'static str, vr: u32, description: &'static st
 /// positions in it).
 pub const VARIABLES: &[Variable] = &[
     parameter(Var::Kappa, "kappa", 1, 1.25, "viscous damping kappa (>= 0)"),
-    parameter(Var::Beta, "beta", 2, 20.0, "system compliance to spring stiffness ratio beta (> 0)"),
-    parameter(Var::Delta, "delta", 3, 10.0, "spring precompression when closed delta (> 0)"),
-    parameter(Var::R, "r", 4, 0.8, "coefficient of restitution at the seat r (0 < r < 1)"),
+    parameter(
+        Var::Beta,
+        "beta",
+        2,
+        20.0,
+        "system compliance to spring stiffness ratio beta (> 0)",
+    ),
+    parameter(
+        Var::Delta,
+        "delta",
+        3,
+        10.0,
+        "spring precompression when closed delta (> 0)",
+    ),
+    parameter(
+        Var::R,
+        "r",
+        4,
+        0.8,
+        "coefficient of restitution at the seat r (0 < r < 1)",
+    ),
     parameter(
         Var::BypassTolerance,
         "bypass_tolerance",
@@ -231,8 +262,20 @@ pub const VARIABLES: &[Variable] = &[
         1e-6,
         "tolerance epsilon of the chatter bypass test (> 0)",
     ),
-    parameter(Var::Rtol, "rtol", 6, 1e-10, "relative tolerance of the internal solver (Co-Simulation)"),
-    parameter(Var::Atol, "atol", 7, 1e-12, "absolute tolerance of the internal solver (Co-Simulation)"),
+    parameter(
+        Var::Rtol,
+        "rtol",
+        6,
+        1e-10,
+        "relative tolerance of the internal solver (Co-Simulation)",
+    ),
+    parameter(
+        Var::Atol,
+        "atol",
+        7,
+        1e-12,
+        "absolute tolerance of the internal solver (Co-Simulation)",
+    ),
     Variable {
         key: Var::Q,
         name: "q",
@@ -244,7 +287,14 @@ pub const VARIABLES: &[Variable] = &[
         description: "pump flow rate q (>= 0)",
         ..BASE
     },
-    state(Var::Lift, "lift", 9, 0.0, 0.01, "plug displacement above the seat y1 (>= 0)"),
+    state(
+        Var::Lift,
+        "lift",
+        9,
+        0.0,
+        0.01,
+        "plug displacement above the seat y1 (>= 0)",
+    ),
     state(Var::Velocity, "velocity", 10, 0.0, 0.1, "plug velocity y2"),
     state(
         Var::Pressure,
@@ -254,7 +304,15 @@ pub const VARIABLES: &[Variable] = &[
         10.0,
         "system pressure y3 (>= 0); follows delta unless set",
     ),
-    derivative(Var::DerLift, Var::Lift, "der(lift)", 12, 0.1, &[Var::Velocity], "lift rate"),
+    derivative(
+        Var::DerLift,
+        Var::Lift,
+        "der(lift)",
+        12,
+        0.1,
+        &[Var::Velocity],
+        "lift rate",
+    ),
     derivative(
         Var::DerVelocity,
         Var::Velocity,
@@ -288,9 +346,24 @@ pub const VARIABLES: &[Variable] = &[
         description: "0 = flight (off the seat), 1 = stick (resting on the seat)",
         ..counter(Var::Mode, "mode", 1, "")
     },
-    counter(Var::ImpactCount, "impact_count", 2, "number of ordinary impacts so far"),
-    counter(Var::BypassCount, "bypass_count", 3, "number of chatter bypasses (and settles) so far"),
-    counter(Var::ReleaseCount, "release_count", 4, "number of releases from the seat so far"),
+    counter(
+        Var::ImpactCount,
+        "impact_count",
+        2,
+        "number of ordinary impacts so far",
+    ),
+    counter(
+        Var::BypassCount,
+        "bypass_count",
+        3,
+        "number of chatter bypasses (and settles) so far",
+    ),
+    counter(
+        Var::ReleaseCount,
+        "release_count",
+        4,
+        "number of releases from the seat so far",
+    ),
 ];
 
 /// The row of a value reference of a type.
@@ -326,7 +399,12 @@ mod tests {
     fn value_references_are_unique_per_type_and_keys_unique() {
         for (i, a) in VARIABLES.iter().enumerate() {
             for b in &VARIABLES[i + 1..] {
-                assert!(!(a.ty == b.ty && a.vr == b.vr), "{} and {} share a value reference", a.name, b.name);
+                assert!(
+                    !(a.ty == b.ty && a.vr == b.vr),
+                    "{} and {} share a value reference",
+                    a.name,
+                    b.name
+                );
                 assert_ne!(a.key, b.key, "{} and {} share a key", a.name, b.name);
                 assert_ne!(a.name, b.name);
             }

@@ -1,0 +1,76 @@
+//! `documentation/index.html` of the FMU: the equations, the variables (from the table), the
+//! chatter bypass, and how to use the FMU.
+
+use relief_valve::fmi::model_description::{STEP_SIZE, STOP_TIME, number};
+use relief_valve::fmi::variables::VARIABLES;
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+pub fn index_html() -> String {
+    let mut rows = String::new();
+    for v in VARIABLES {
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            escape(v.name),
+            v.vr,
+            v.ty.name(),
+            v.causality.name(),
+            v.variability.name(),
+            v.start.map(number).unwrap_or_default(),
+            escape(v.description)
+        ));
+    }
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>ReliefValve FMU</title>
+<style>body{{font-family:sans-serif;max-width:60em;margin:auto}} td,th{{border:1px solid #ccc;padding:2px 6px}} table{{border-collapse:collapse}}</style>
+</head><body>
+<h1>ReliefValve — a hybrid pressure relief valve (FMI 2.0, ME and CS)</h1>
+<p>A spring-loaded plug (lift <i>y1</i>, velocity <i>y2</i>) above a seat, fed by a pump through a
+compliance (pressure <i>y3</i>). Dimensionless model of Hős &amp; Champneys (2012) and Fotsch (2016),
+with the chatter bypass of Nordmark &amp; Piiroinen (2009).</p>
+<h2>Equations</h2>
+<p><b>Flight</b> (off the seat):</p>
+<pre>y1' = y2
+y2' = −κ·y2 − (y1 + δ) + y3
+y3' = β·(q − y1·√y3)</pre>
+<p><b>Impact</b> when <i>y1</i> reaches 0 with <i>y2</i> &lt; 0: <i>y2</i> → −r·<i>y2</i>.</p>
+<p><b>Stick</b> (resting on the seat after complete chatter): <i>y1</i> = <i>y2</i> = 0, <i>y3' = β·q</i>;
+release when <i>y3</i> rises through δ, from (0, 0, δ).</p>
+<p>Output <code>valve_flow</code> = y1·√y3; <code>mode</code> 0 = flight, 1 = stick.</p>
+<h2>The chatter bypass</h2>
+<p>Impacts pushed onto the seat shrink by about <i>r</i> each and accumulate in finite time (complete
+chatter). At each impact the bypass map <i>Q</i> predicts the end of the sequence,
+<i>Δt* = (2r/a)·v/(1 − r)</i> later with pressure <i>y3 + β·q·Δt*</i>; when <i>a(Q(y)) &lt; 0</i> and the
+prediction changes by less than <code>bypass_tolerance</code> between <i>a(y)</i> and <i>a(Q(y))</i>, the
+plug enters stick at once (state (0, 0, y3)), which equals the prediction to the order of the map.</p>
+<h2>Variables</h2>
+<table><tr><th>name</th><th>value reference</th><th>type</th><th>causality</th><th>variability</th><th>start</th><th>description</th></tr>
+{rows}</table>
+<p>The pressure start value follows <code>delta</code> unless it is set (the default start is the
+release state (0, 0, δ)). Parameters are <i>fixed</i>: set them before <code>fmi2ExitInitializationMode</code>.</p>
+<h2>How to use it</h2>
+<ul>
+<li><b>Co-Simulation</b>: <code>fmi2DoStep</code> runs the native event-located simulator (DOPRI5,
+tolerances <code>rtol</code>/<code>atol</code>) over the step, with every impact, bypass and release inside it;
+the result does not depend on the communication step. Steps must start at the FMU's time, be
+positive and finite, and not pass a declared stop time. The input <code>q</code> may change between steps.</li>
+<li><b>Model Exchange</b>: two event indicators: the lift scaled by the last outgoing speed (flight) and
+the release indicator y3 − δ (stick). <code>fmi2NewDiscreteStates</code> applies the impact, the bypass or
+the release. Declare a tight tolerance (1e-10) for event-heavy runs.</li>
+<li>Default experiment: 0 → {stop}, step {step}. A reference result of it from the native simulator is
+in <code>extra/reference/</code>.</li>
+<li>Example: <code>python -c "import fmpy; print(fmpy.simulate_fmu('ReliefValve.fmu', fmi_type='CoSimulation', output_interval=1e-3))"</code></li>
+<li>Log categories: <code>logEvents</code> (every event, on with loggingOn), <code>logStatusWarning</code>,
+<code>logStatusError</code>, <code>logStatusFatal</code> (on by default), <code>logAll</code> (every call; on request).</li>
+</ul>
+</body></html>
+"#,
+        stop = number(STOP_TIME),
+        step = number(STEP_SIZE),
+    )
+}
