@@ -2,6 +2,10 @@
 //! pointers, runs inside `catch_unwind` (no panic crosses into the importer), and calls the
 //! generic [`Instance`] through its state table. No model logic lives here.
 
+// The entry points are `extern "C"` functions whose pointer arguments follow the contract of the
+// FMI standard; each is checked for null before use, which is all a C ABI can check.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
+
 use std::collections::HashSet;
 use std::ffi::{CStr, c_char, c_int, c_uint, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};

@@ -156,12 +156,12 @@ impl<M: FmiModel> Instance<M> {
                 &format!("{} in state {}", rule.name, self.state.name()),
             );
         }
-        let interface_ok = match (rule.interface, self.kind) {
-            (Interface::Common, _) => true,
-            (Interface::ModelExchange, Kind::ModelExchange) => true,
-            (Interface::CoSimulation, Kind::CoSimulation) => true,
-            _ => false,
-        };
+        let interface_ok = matches!(
+            (rule.interface, self.kind),
+            (Interface::Common, _)
+                | (Interface::ModelExchange, Kind::ModelExchange)
+                | (Interface::CoSimulation, Kind::CoSimulation)
+        );
         if !interface_ok {
             let message = format!(
                 "{}: not available in {:?} (this instance is {:?})",
@@ -224,19 +224,19 @@ impl<M: FmiModel> Instance<M> {
         if !start.is_finite() {
             return Err(Fault::refuse(format!("start time {start} is not finite")));
         }
-        if let Some(stop) = stop {
-            if !(stop.is_finite() && stop >= start) {
-                return Err(Fault::refuse(format!(
-                    "stop time {stop} is not a finite time at or after the start {start}"
-                )));
-            }
+        if let Some(stop) = stop
+            && !(stop.is_finite() && stop >= start)
+        {
+            return Err(Fault::refuse(format!(
+                "stop time {stop} is not a finite time at or after the start {start}"
+            )));
         }
-        if let Some(tol) = tolerance {
-            if !(tol.is_finite() && tol > 0.0) {
-                return Err(Fault::refuse(format!(
-                    "tolerance {tol} is not a positive finite number"
-                )));
-            }
+        if let Some(tol) = tolerance
+            && !(tol.is_finite() && tol > 0.0)
+        {
+            return Err(Fault::refuse(format!(
+                "tolerance {tol} is not a positive finite number"
+            )));
         }
         self.start_time = start;
         self.time = start;
@@ -518,12 +518,13 @@ impl<M: FmiModel> Instance<M> {
             )));
         }
         let target = current + h;
-        if let Some(stop) = self.stop_time {
-            if target > stop && !same_time(target, stop) {
-                return Err(Fault::refuse(format!(
-                    "a step to {target} goes past the declared stop time {stop}"
-                )));
-            }
+        if let Some(stop) = self.stop_time
+            && target > stop
+            && !same_time(target, stop)
+        {
+            return Err(Fault::refuse(format!(
+                "a step to {target} goes past the declared stop time {stop}"
+            )));
         }
         let target = target.max(self.time);
         let events = self

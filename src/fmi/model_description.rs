@@ -59,14 +59,14 @@ fn write_variable<W: io::Write>(w: &mut Writer<W>, v: &Variable) -> io::Result<(
                 index(of).map(|i| i.to_string()).unwrap_or_default(),
             ));
         }
-        if v.initial.has_start() {
-            if let Some(start) = v.start {
-                let text = match v.ty {
-                    VarType::Real => number(start),
-                    VarType::Integer => format!("{}", start as i64),
-                };
-                attrs.push(("start", text));
-            }
+        if v.initial.has_start()
+            && let Some(start) = v.start
+        {
+            let text = match v.ty {
+                VarType::Real => number(start),
+                VarType::Integer => format!("{}", start as i64),
+            };
+            attrs.push(("start", text));
         }
         if let Some(nominal) = v.nominal {
             attrs.push(("nominal", number(nominal)));

@@ -43,7 +43,7 @@ impl MachineState {
 
 use MachineState as S;
 
-const ANY: u32 = !0 & !(S::Fatal as u32);
+const ANY: u32 = !(S::Fatal as u32);
 const INSTANTIATED: u32 = S::Instantiated as u32;
 const INIT: u32 = S::InitializationMode as u32;
 const EVENT: u32 = S::EventMode as u32;

@@ -1,0 +1,107 @@
+//! The FMU's C functions, called in-process, against the native simulator: a co-simulation in
+//! steps of 0.1 gives the native one-piece run's states and events.
+
+use std::ffi::{CString, c_void};
+
+use relief_valve::fmi::fmi2::*;
+use relief_valve::fmi::model_description::guid;
+use relief_valve::fmi::valve::sim_options;
+use relief_valve::model::{ReliefValve, State, ValveParams};
+use relief_valve::sim::{Event, EventKind, Mode, Observer, Simulator};
+
+#[derive(Default)]
+struct Samples(Vec<(f64, State<3>)>, Vec<Event<3>>);
+
+impl Observer<3> for Samples {
+    fn on_event(&mut self, e: &Event<3>) {
+        self.1.push(*e);
+    }
+    fn on_sample(&mut self, t: f64, y: &State<3>, _mode: Mode) {
+        self.0.push((t, *y));
+    }
+}
+
+fn instantiate() -> Fmi2Component {
+    let callbacks = CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut::<c_void>(),
+    };
+    let name = CString::new("rust").unwrap();
+    let g = CString::new(guid()).unwrap();
+    let c = fmi2Instantiate(
+        name.as_ptr(),
+        1,
+        g.as_ptr(),
+        std::ptr::null(),
+        &callbacks,
+        0,
+        0,
+    );
+    assert!(!c.is_null());
+    assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 20.0), 0);
+    assert_eq!(fmi2EnterInitializationMode(c), 0);
+    assert_eq!(fmi2ExitInitializationMode(c), 0);
+    c
+}
+
+#[test]
+fn cosimulation_matches_the_native_run() {
+    let p = ValveParams::default();
+    let mut native = Simulator::new(
+        ReliefValve::new(p).unwrap(),
+        0.0,
+        State::<3>::new(0.0, 0.0, p.delta),
+        sim_options(1e-10, 1e-12),
+    )
+    .unwrap();
+    let mut rec = Samples::default();
+    native.advance_sampled(20.0, 0.1, &mut rec).unwrap();
+
+    let c = instantiate();
+    let vrs = [9u32, 10, 11];
+    let mut y = [0.0f64; 3];
+    let mut counts = [0i32; 4];
+    let mut t = 0.0;
+    for (k, (ts, ys)) in rec.0.iter().enumerate().skip(1) {
+        assert_eq!(fmi2DoStep(c, t, 0.1, 1), 0);
+        t = k as f64 * 0.1;
+        assert!((t - ts).abs() < 1e-12);
+        assert_eq!(fmi2GetReal(c, vrs.as_ptr(), 3, y.as_mut_ptr()), 0);
+        for i in 0..3 {
+            assert!(
+                (y[i] - ys[i]).abs() < 1e-8,
+                "t = {t}: component {i}: {} vs {}",
+                y[i],
+                ys[i]
+            );
+        }
+    }
+    assert_eq!(
+        fmi2GetInteger(c, [1u32, 2, 3, 4].as_ptr(), 4, counts.as_mut_ptr()),
+        0
+    );
+    let n = |kind| rec.1.iter().filter(|e| e.kind == kind).count() as i32;
+    assert_eq!(
+        counts[1..],
+        [
+            n(EventKind::Impact),
+            n(EventKind::Bypass),
+            n(EventKind::Release)
+        ]
+    );
+    assert!(n(EventKind::Release) >= 4);
+    fmi2FreeInstance(c);
+}
+
+#[test]
+fn a_panic_free_refusal_of_bad_steps() {
+    let c = instantiate();
+    assert_eq!(fmi2DoStep(c, 0.0, f64::NAN, 1), 3);
+    assert_eq!(fmi2DoStep(c, 0.0, 25.0, 1), 3);
+    assert_eq!(fmi2DoStep(c, 1.0, 0.1, 1), 3);
+    assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), 0);
+    fmi2FreeInstance(c);
+}
