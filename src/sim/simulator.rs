@@ -443,11 +443,17 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         let integ = &self.integrator;
         let velocity = |t: f64| integ.dense_component(VELOCITY, t);
         let lift = |t: f64| integ.dense_component(LIFT, t);
-        // The part of the step in which the lift falls: after an apex, before a trough.
-        let (a, b) = if y0[VELOCITY] > 0.0 && y1[VELOCITY] < 0.0 {
-            (crossing(velocity, t0, t1)?.after, t1)
+        // A part of the step that starts above the seat and holds one downward crossing at
+        // most: from the apex if the flight starts on the seat, up to a trough if there is one.
+        // Only the sign of the lift there matters, so the turning point is found coarsely.
+        let coarse = RootOptions {
+            x_tol: 1e-6 * (t1 - t0),
+            ..RootOptions::default()
+        };
+        let (a, b) = if y0[LIFT] <= 0.0 && y0[VELOCITY] > 0.0 && y1[VELOCITY] < 0.0 {
+            (crossing_with(velocity, t0, t1, coarse)?.after, t1)
         } else if trough {
-            (t0, crossing(velocity, t0, t1)?.before)
+            (t0, crossing_with(velocity, t0, t1, coarse)?.before)
         } else {
             (t0, t1)
         };
@@ -513,9 +519,18 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
 }
 
 /// The sign change of `f` on `[a, b]`, located to adjacent doubles; `None` if there is none.
-fn crossing(mut f: impl FnMut(f64) -> f64, a: f64, b: f64) -> Option<Root> {
+fn crossing(f: impl FnMut(f64) -> f64, a: f64, b: f64) -> Option<Root> {
+    crossing_with(f, a, b, RootOptions::default())
+}
+
+fn crossing_with(
+    mut f: impl FnMut(f64) -> f64,
+    a: f64,
+    b: f64,
+    options: RootOptions,
+) -> Option<Root> {
     let (fa, fb) = (f(a), f(b));
-    match root::find_root(f, a, b, fa, fb, RootOptions::default()) {
+    match root::find_root(f, a, b, fa, fb, options) {
         Ok(found) => Some(found),
         // The bracket found so far is still a valid one, only wider than asked.
         Err(RootError::MaxIterations { best }) => Some(best),

@@ -150,6 +150,18 @@ pub enum SolverError {
 
 // Hairer's step-size control constants.
 const SAFE: f64 = 0.9;
+/// `x^e` for the step-size controller, which calls it on every attempt: DOP853's exponents
+/// (1/8 and 0) are done with square roots, several times cheaper than `powf`.
+fn power(x: f64, e: f64) -> f64 {
+    if e == 0.0 {
+        1.0
+    } else if e == 0.125 {
+        x.sqrt().sqrt().sqrt()
+    } else {
+        x.powf(e)
+    }
+}
+
 /// Lower bound on facold (Hairer: `max(err, 1e-4)`).
 const FACOLD_MIN: f64 = 1e-4;
 /// Upper bound on a step size, so that `t + h` stays finite even for f = 0.
@@ -487,8 +499,8 @@ impl<const N: usize> Integrator<N> {
             }
             let err = trial.err;
             // Hairer: fac11 = err^expo1, Lund stabilisation, fac1 <= hnew/h <= fac2.
-            let fac11 = err.powf(ctl.expo1);
-            let fac = (fac11 / self.facold.powf(ctl.beta) / SAFE).clamp(ctl.facc2, ctl.facc1);
+            let fac11 = power(err, ctl.expo1);
+            let fac = (fac11 / power(self.facold, ctl.beta) / SAFE).clamp(ctl.facc2, ctl.facc1);
             if err <= 1.0 {
                 let f_new = match self.method {
                     Method::Dopri5 => k[dopri5::FNEW],
