@@ -3,17 +3,8 @@
 # the FMU and the native reference helper built by fmu-build, then pytest. Exit 5 (no tests
 # collected) is a failure like any other non-zero exit.
 set -euo pipefail
-cd "$(dirname "$0")/../.."
-ROOT="$PWD"
-TARGET="${CARGO_TARGET_DIR:-$ROOT/target}"
-VENV="$TARGET/venv"
-REQ="$ROOT/tests/python/requirements.txt"
-
-if [ ! -x "$VENV/bin/python" ] || ! cmp -s "$REQ" "$VENV/requirements.installed"; then
-  python3 -m venv "$VENV"
-  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r "$REQ"
-  cp "$REQ" "$VENV/requirements.installed"
-fi
+source "$(dirname "$0")/venv.sh"
+cd "$ROOT"
 
 cargo build --release -p fmu-build --bins
 FMU="$("$TARGET/release/fmu-build")"
