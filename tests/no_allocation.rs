@@ -1,0 +1,51 @@
+//! The event loop does not allocate: a long run with events allocates nothing once started.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use relief_valve::model::{ReliefValve, State, ValveParams};
+use relief_valve::sim::{SimOptions, Simulator};
+use relief_valve::solver::Method;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn advancing_allocates_nothing() {
+    for method in [Method::Dopri5, Method::Dop853] {
+        let params = ValveParams::default();
+        let options = SimOptions {
+            method,
+            ..SimOptions::default()
+        };
+        let start = State::<3>::from(params.release_state());
+        let mut sim =
+            Simulator::new(ReliefValve::new(params).unwrap(), 0.0, start, options).unwrap();
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        for k in 1..=1000 {
+            sim.advance_to(f64::from(k) * 0.02, &mut ()).unwrap();
+        }
+        let after = ALLOCATIONS.load(Ordering::Relaxed);
+        assert!(sim.counts().impacts > 100 && sim.counts().bypasses >= 5);
+        assert_eq!(
+            after - before,
+            0,
+            "{method}: {} allocations",
+            after - before
+        );
+    }
+}
