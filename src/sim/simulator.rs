@@ -451,7 +451,15 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             ..RootOptions::default()
         };
         let (a, b) = if y0[LIFT] <= 0.0 && y0[VELOCITY] > 0.0 && y1[VELOCITY] < 0.0 {
-            (crossing_with(velocity, t0, t1, coarse)?.after, t1)
+            // Probe first where a parabolic flight would have its apex; search for the apex
+            // only if the lift is not positive there.
+            let rise = y0[VELOCITY] / -self.integrator.dy_prev()[VELOCITY];
+            let probe = t0 + rise;
+            if rise > 0.0 && probe < t1 && lift(probe) > 0.0 {
+                (probe, t1)
+            } else {
+                (crossing_with(velocity, t0, t1, coarse)?.after, t1)
+            }
         } else if trough {
             (t0, crossing_with(velocity, t0, t1, coarse)?.before)
         } else {
