@@ -90,6 +90,23 @@ fn orbit_prints_one_json_object() {
 
 #[test]
 fn bad_input_exits_2_with_one_line() {
+    for usage_error in [
+        valve(&["simulate", "--t-end", "1", "--bogus"]),
+        valve(&["simulate"]),
+        valve(&["simulate", "--t-end", "soon"]),
+        valve(&[]),
+        valve(&["fly"]),
+    ] {
+        assert_refused(&usage_error, "error");
+        assert_eq!(
+            String::from_utf8_lossy(&usage_error.stderr)
+                .trim_end()
+                .lines()
+                .count(),
+            1,
+            "{usage_error:?}"
+        );
+    }
     assert_refused(&valve(&["simulate", "--t-end", "1", "--bogus"]), "--bogus");
     assert_refused(&valve(&["simulate", "--t-end", "1", "--r", "1"]), "r = 1");
     assert_refused(&valve(&["simulate", "--t-end", "1", "--beta", "0"]), "beta");

@@ -29,8 +29,32 @@ enum Command {
     Bench(bench::BenchArgs),
 }
 
+/// Parses the arguments; a usage error is reported in one line with exit status 2.
+fn parse() -> Cli {
+    use clap::error::ErrorKind;
+    match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) => {
+            e.exit()
+        }
+        Err(e) => {
+            let message = if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                "error: a subcommand is required (see valve --help)".to_owned()
+            } else {
+                let text = e.render().to_string();
+                text.lines()
+                    .next()
+                    .unwrap_or("error: invalid arguments")
+                    .to_owned()
+            };
+            eprintln!("valve: {message}");
+            std::process::exit(2);
+        }
+    }
+}
+
 fn main() {
-    let cli = Cli::parse();
+    let cli = parse();
     let result = match &cli.command {
         Command::Simulate(args) => simulate::run(args),
         Command::Orbit(args) => orbit::run(args),
