@@ -502,16 +502,7 @@ impl<const N: usize> Integrator<N> {
             let fac11 = power(err, ctl.expo1);
             let fac = (fac11 / power(self.facold, ctl.beta) / SAFE).clamp(ctl.facc2, ctl.facc1);
             if err <= 1.0 {
-                let f_new = match self.method {
-                    Method::Dopri5 => k[dopri5::FNEW],
-                    Method::Dop853 => {
-                        // DOP853 evaluates f(t+h, y_new) only for accepted steps.
-                        let f = sys.rhs(t_new, &trial.y_new);
-                        self.stats.evaluations += 1;
-                        k[dop853::FNEW] = f;
-                        f
-                    }
-                };
+                let f_new = self.end_derivative(sys, t_new, &trial.y_new, &mut k);
                 if !all_finite(&f_new) {
                     return Err(SolverError::NonFinite { t: self.t });
                 }
@@ -560,15 +551,7 @@ impl<const N: usize> Integrator<N> {
         let mut k = [State::<N>::zeros(); N_STAGES];
         let trial = self.attempt(sys, h, t_new, &mut k);
         self.stats.evaluations += trial.evals;
-        let f_new = match self.method {
-            Method::Dopri5 => k[dopri5::FNEW],
-            Method::Dop853 => {
-                let f = sys.rhs(t_new, &trial.y_new);
-                self.stats.evaluations += 1;
-                k[dop853::FNEW] = f;
-                f
-            }
-        };
+        let f_new = self.end_derivative(sys, t_new, &trial.y_new, &mut k);
         if !all_finite(&trial.y_new) || !all_finite(&f_new) {
             return Err(SolverError::NonFinite { t: self.t });
         }
@@ -659,6 +642,26 @@ impl<const N: usize> Integrator<N> {
         self.y_end = self.y;
         self.h_step = 0.0;
         self.dense_ready = false;
+    }
+
+    /// f(t_new, y_new) of an accepted attempt: DOPRI5 has it as its last stage (FSAL); DOP853
+    /// evaluates it only for accepted steps.
+    fn end_derivative<S: OdeSystem<N>>(
+        &mut self,
+        sys: &S,
+        t_new: f64,
+        y_new: &State<N>,
+        k: &mut [State<N>; N_STAGES],
+    ) -> State<N> {
+        match self.method {
+            Method::Dopri5 => k[dopri5::FNEW],
+            Method::Dop853 => {
+                let f = sys.rhs(t_new, y_new);
+                self.stats.evaluations += 1;
+                k[dop853::FNEW] = f;
+                f
+            }
+        }
     }
 
     fn accept(
