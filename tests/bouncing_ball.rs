@@ -42,6 +42,7 @@ fn bypass_lands_on_the_accumulation_time() {
         assert_eq!(bypass.kind, EventKind::Bypass);
         assert!((bypass.time - ball().first_impact_time(1.0)).abs() < 1e-12);
         let end = bypass.chatter_end.unwrap();
+        eprintln!("{method}: bypass lands {:.3e} from t_inf", end.time - T_INF);
         assert!(
             (end.time - T_INF).abs() <= 1e-9,
             "{method}: {} vs {T_INF}",
@@ -101,6 +102,11 @@ fn resolved_impacts_approach_the_accumulation_time_geometrically() {
                 e.time
             );
         }
+        eprintln!(
+            "{method}: {} impacts resolved, settled {:.3e} from t_inf",
+            impacts.len(),
+            last.time - T_INF
+        );
         assert!(
             (last.time - T_INF).abs() < 1e-9,
             "{method}: settled at {}",
