@@ -468,7 +468,23 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         if !(lift(a) > 0.0 && lift(b) <= 0.0) {
             return None;
         }
-        Some(crossing(lift, a, b)?.after)
+        // Newton on the dense output, the lift's rate being the velocity, narrows the bracket
+        // in two or three evaluations; the bracketing search then closes it to adjacent doubles.
+        let (mut lo, mut hi) = (a, b);
+        let (mut t, mut g) = (b, lift(b));
+        for _ in 0..4 {
+            let next = t - g / velocity(t);
+            if !(next > lo && next < hi) {
+                break;
+            }
+            (t, g) = (next, lift(next));
+            if g > 0.0 {
+                lo = t;
+            } else {
+                hi = t;
+            }
+        }
+        Some(crossing(lift, lo, hi)?.after)
     }
 
     /// The release in the last step, if any: the release indicator rising through zero.
