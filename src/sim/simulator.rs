@@ -408,9 +408,9 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             weights[VELOCITY] = scale;
             let a = self.model.acceleration(&self.state);
             if a < 0.0 {
-                // The flight lasts about 2·v/|a|: two steps at least, so its dense output is
-                // accurate on the flight's own scale.
-                self.integrator.limit_next_step(speed / -a);
+                // The flight lasts about 2·v/|a|: let one step cover it with a margin, but no
+                // more, so the impact is located on dense output of the flight's own scale.
+                self.integrator.limit_next_step(2.5 * speed / -a);
             }
         }
         self.integrator.set_atol_weights(weights);
@@ -443,18 +443,48 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         let integ = &self.integrator;
         let velocity = |t: f64| integ.dense_component(VELOCITY, t);
         let lift = |t: f64| integ.dense_component(LIFT, t);
-        // The part of the step in which the lift falls: after an apex, before a trough.
-        let (a, b) = if y0[VELOCITY] > 0.0 && y1[VELOCITY] < 0.0 {
-            (crossing(velocity, t0, t1)?.after, t1)
+        // A part of the step that starts above the seat and holds one downward crossing at
+        // most: from the apex if the flight starts on the seat, up to a trough if there is one.
+        // Only the sign of the lift there matters, so the turning point is found coarsely.
+        let coarse = RootOptions {
+            x_tol: 1e-6 * (t1 - t0),
+            ..RootOptions::default()
+        };
+        let (a, b) = if y0[LIFT] <= 0.0 && y0[VELOCITY] > 0.0 && y1[VELOCITY] < 0.0 {
+            // Probe first where a parabolic flight would have its apex; search for the apex
+            // only if the lift is not positive there.
+            let rise = y0[VELOCITY] / -self.integrator.dy_prev()[VELOCITY];
+            let probe = t0 + rise;
+            if rise > 0.0 && probe < t1 && lift(probe) > 0.0 {
+                (probe, t1)
+            } else {
+                (crossing_with(velocity, t0, t1, coarse)?.after, t1)
+            }
         } else if trough {
-            (t0, crossing(velocity, t0, t1)?.before)
+            (t0, crossing_with(velocity, t0, t1, coarse)?.before)
         } else {
             (t0, t1)
         };
         if !(lift(a) > 0.0 && lift(b) <= 0.0) {
             return None;
         }
-        Some(crossing(lift, a, b)?.after)
+        // Newton on the dense output, the lift's rate being the velocity, narrows the bracket
+        // in two or three evaluations; the bracketing search then closes it to adjacent doubles.
+        let (mut lo, mut hi) = (a, b);
+        let (mut t, mut g) = (b, lift(b));
+        for _ in 0..4 {
+            let next = t - g / velocity(t);
+            if !(next > lo && next < hi) {
+                break;
+            }
+            (t, g) = (next, lift(next));
+            if g > 0.0 {
+                lo = t;
+            } else {
+                hi = t;
+            }
+        }
+        Some(crossing(lift, lo, hi)?.after)
     }
 
     /// The release in the last step, if any: the release indicator rising through zero.
@@ -513,9 +543,18 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
 }
 
 /// The sign change of `f` on `[a, b]`, located to adjacent doubles; `None` if there is none.
-fn crossing(mut f: impl FnMut(f64) -> f64, a: f64, b: f64) -> Option<Root> {
+fn crossing(f: impl FnMut(f64) -> f64, a: f64, b: f64) -> Option<Root> {
+    crossing_with(f, a, b, RootOptions::default())
+}
+
+fn crossing_with(
+    mut f: impl FnMut(f64) -> f64,
+    a: f64,
+    b: f64,
+    options: RootOptions,
+) -> Option<Root> {
     let (fa, fb) = (f(a), f(b));
-    match root::find_root(f, a, b, fa, fb, RootOptions::default()) {
+    match root::find_root(f, a, b, fa, fb, options) {
         Ok(found) => Some(found),
         // The bracket found so far is still a valid one, only wider than asked.
         Err(RootError::MaxIterations { best }) => Some(best),

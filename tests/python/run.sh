@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The fmpy test suite: a venv at target/venv with the pinned requirements (created if missing),
+# the FMU and the native reference helper built by fmu-build, then pytest. Exit 5 (no tests
+# collected) is a failure like any other non-zero exit.
+set -euo pipefail
+source "$(dirname "$0")/venv.sh"
+cd "$ROOT"
+
+cargo build --release -p fmu-build --bins
+FMU="$("$TARGET/release/fmu-build")"
+echo "FMU: $FMU"
+
+set +e
+"$VENV/bin/python" -m pytest -p no:cacheprovider "$ROOT/tests/python" "$@"
+status=$?
+set -e
+if [ "$status" -eq 5 ]; then
+  echo "pytest collected no tests: failing" >&2
+  exit 1
+fi
+exit "$status"
