@@ -247,7 +247,19 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         target: f64,
         observer: &mut O,
     ) -> Result<(), SimError> {
-        self.run(target, None, observer)
+        self.run(target, None, false, observer).map(|_| ())
+    }
+
+    /// Advances towards `target` like [`Simulator::advance_to`], but stops right after the first
+    /// time instant with events (all events at that instant applied) and returns that time;
+    /// `None` if `target` was reached without one. The integrator restarts after every event
+    /// anyway, so a run stopped at its events and continued equals the uninterrupted run.
+    pub fn advance_to_event<O: Observer<N>>(
+        &mut self,
+        target: f64,
+        observer: &mut O,
+    ) -> Result<Option<f64>, SimError> {
+        self.run(target, None, true, observer)
     }
 
     /// Advances to `target`, also reporting samples at `time() + k·dt` (the first at `time()`).
@@ -266,15 +278,16 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             dt,
             next: 1,
         };
-        self.run(target, Some(grid), observer)
+        self.run(target, Some(grid), false, observer).map(|_| ())
     }
 
     fn run<O: Observer<N>>(
         &mut self,
         target: f64,
         mut grid: Option<SampleGrid>,
+        stop_at_event: bool,
         observer: &mut O,
-    ) -> Result<(), SimError> {
+    ) -> Result<Option<f64>, SimError> {
         if !(target.is_finite() && target >= self.time) {
             return Err(SimError::BadTarget {
                 target,
@@ -286,6 +299,9 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             let transition =
                 events::resolve_impact(&self.model, &self.options.impacts, self.time, &self.state);
             self.apply(transition, observer)?;
+            if stop_at_event {
+                return Ok(Some(self.time));
+            }
         }
         loop {
             if self.pending.is_none() {
@@ -345,10 +361,13 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
                         Mode::Stick => events::resolve_release(&self.model, t_event, &y_event),
                     };
                     self.apply(transition, observer)?;
+                    if stop_at_event {
+                        return Ok(Some(t_event));
+                    }
                 }
             }
         }
-        Ok(())
+        Ok(None)
     }
 
     /// Makes the dense output of the current step available.
