@@ -7,6 +7,7 @@ pub mod bouncing_ball;
 pub mod bypass;
 pub mod flight;
 pub mod impact;
+pub mod jacobian;
 pub mod params;
 pub mod stick;
 pub mod valve;
