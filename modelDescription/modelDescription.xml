@@ -1,16 +1,19 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ReliefValve" guid="{15b43956-407d-6b69-1bb1-5bbf9ecd7861}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
-  <ModelExchange modelIdentifier="ReliefValve" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" completedIntegratorStepNotNeeded="true"/>
-  <CoSimulation modelIdentifier="ReliefValve" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canHandleVariableCommunicationStepSize="true"/>
+<fmiModelDescription fmiVersion="2.0" modelName="ReliefValve" guid="{7a16d7ad-db49-92b8-3276-9a7a824ea866}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+  <ModelExchange modelIdentifier="ReliefValve" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" completedIntegratorStepNotNeeded="true"/>
+  <CoSimulation modelIdentifier="ReliefValve" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canHandleVariableCommunicationStepSize="true"/>
   <LogCategories>
     <Category name="logEvents" description="Impacts, bypasses, releases and the steps that contain them"/>
-    <Category name="logStatusWarning" description="Calls that return fmi2Warning"/>
-    <Category name="logStatusError" description="Calls that return fmi2Error (on unless switched off)"/>
-    <Category name="logStatusFatal" description="Calls that return fmi2Fatal (on unless switched off)"/>
+    <Category name="logStatusWarning" description="Calls that return a warning"/>
+    <Category name="logStatusError" description="Calls that return an error (on unless switched off)"/>
+    <Category name="logStatusFatal" description="Calls that return a fatal error (on unless switched off)"/>
     <Category name="logAll" description="Every call into the FMU"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="20" tolerance="1e-10" stepSize="1e-3"/>
   <ModelVariables>
+    <ScalarVariable name="time" valueReference="0" description="simulation time" causality="independent" variability="continuous">
+      <Real/>
+    </ScalarVariable>
     <ScalarVariable name="kappa" valueReference="1" description="viscous damping kappa (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
       <Real start="1.25"/>
     </ScalarVariable>
@@ -45,45 +48,50 @@
       <Real start="10" nominal="10"/>
     </ScalarVariable>
     <ScalarVariable name="der(lift)" valueReference="12" description="lift rate" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="9" nominal="0.1"/>
+      <Real derivative="10" nominal="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="der(velocity)" valueReference="13" description="plug acceleration" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="10" nominal="1"/>
+      <Real derivative="11" nominal="1"/>
     </ScalarVariable>
     <ScalarVariable name="der(pressure)" valueReference="14" description="pressure rate" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="11" nominal="1"/>
+      <Real derivative="12" nominal="1"/>
     </ScalarVariable>
     <ScalarVariable name="valve_flow" valueReference="15" description="valve flow lift*sqrt(pressure)" causality="output" variability="continuous" initial="calculated">
       <Real nominal="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="mode" valueReference="1" description="0 = flight (off the seat), 1 = stick (resting on the seat)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="mode" valueReference="16" description="0 = flight (off the seat), 1 = stick (resting on the seat)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="impact_count" valueReference="2" description="number of ordinary impacts so far" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="impact_count" valueReference="17" description="number of ordinary impacts so far" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="bypass_count" valueReference="3" description="number of chatter bypasses (and settles) so far" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="bypass_count" valueReference="18" description="number of chatter bypasses (and settles) so far" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="release_count" valueReference="4" description="number of releases from the seat so far" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="release_count" valueReference="19" description="number of releases from the seat so far" causality="output" variability="discrete" initial="calculated">
       <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="impact_indicator" valueReference="20" description="event indicator of impacts: lift over the last outgoing speed, crosses zero at an impact (flight; 1 in stick)" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="release_indicator" valueReference="21" description="event indicator of the release: the free acceleration, rises through zero at release (stick; -1 in flight)" causality="local" variability="continuous" initial="calculated">
+      <Real/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="15" dependencies="9 11"/>
-      <Unknown index="16"/>
+      <Unknown index="16" dependencies="10 12"/>
       <Unknown index="17"/>
       <Unknown index="18"/>
       <Unknown index="19"/>
+      <Unknown index="20"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="12" dependencies="10"/>
-      <Unknown index="13" dependencies="9 10 11"/>
-      <Unknown index="14" dependencies="8 9 11"/>
+      <Unknown index="13" dependencies="11"/>
+      <Unknown index="14" dependencies="10 11 12"/>
+      <Unknown index="15" dependencies="9 10 12"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="12"/>
       <Unknown index="13"/>
       <Unknown index="14"/>
       <Unknown index="15"/>
@@ -91,6 +99,7 @@
       <Unknown index="17"/>
       <Unknown index="18"/>
       <Unknown index="19"/>
+      <Unknown index="20"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

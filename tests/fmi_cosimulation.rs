@@ -80,7 +80,7 @@ fn cosimulation_matches_the_native_run() {
         }
     }
     assert_eq!(
-        fmi2GetInteger(c, [1u32, 2, 3, 4].as_ptr(), 4, counts.as_mut_ptr()),
+        fmi2GetInteger(c, [16u32, 17, 18, 19].as_ptr(), 4, counts.as_mut_ptr()),
         0
     );
     let n = |kind| rec.1.iter().filter(|e| e.kind == kind).count() as i32;

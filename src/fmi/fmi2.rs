@@ -7,14 +7,16 @@
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
 use std::collections::HashSet;
-use std::ffi::{CStr, c_char, c_int, c_uint, c_void};
-use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::ffi::{c_char, c_int, c_uint, c_void};
+use std::panic::catch_unwind;
 
-use super::instance::{Fault, Instance, Outcome, Snapshot, Status};
-use super::logging::{Category, Logger, LoggerFn};
-use super::model_interface::Kind;
+use super::abi::{
+    Component, Model, hand_out, known_state, out, run, slice, slice_mut, string, unsupported,
+};
+use super::instance::{Fault, Instance, Snapshot, Status};
+use super::logging::{Callback, Category, Logger, LoggerFn};
+use super::model_interface::{Kind, Version};
 use super::state_machine::Function;
-use super::valve::ValveFmu;
 
 pub type Fmi2Component = *mut c_void;
 pub type Fmi2FmuState = *mut c_void;
@@ -45,107 +47,6 @@ pub struct EventInfo {
     pub values_of_continuous_states_changed: Fmi2Boolean,
     pub next_event_time_defined: Fmi2Boolean,
     pub next_event_time: f64,
-}
-
-type Model = ValveFmu;
-
-/// What an `fmi2Component` points to: the instance and the FMU states it handed out.
-pub struct Component {
-    instance: Instance<Model>,
-    fmu_states: HashSet<usize>,
-}
-
-impl Drop for Component {
-    fn drop(&mut self) {
-        for &p in &self.fmu_states {
-            // SAFETY: every pointer in the set came from Box::into_raw in fmi2GetFMUstate or
-            // fmi2DeSerializeFMUstate and is removed from the set when freed.
-            drop(unsafe { Box::from_raw(p as *mut Snapshot<Model>) });
-        }
-    }
-}
-
-fn status(s: Status) -> Fmi2Status {
-    s as Fmi2Status
-}
-
-/// Runs `body` on the component behind `c` as function `f`, catching panics.
-fn run(
-    c: Fmi2Component,
-    f: Function,
-    body: impl FnOnce(&mut Instance<Model>, &mut HashSet<usize>) -> Outcome<Status>,
-) -> Fmi2Status {
-    if c.is_null() {
-        return status(Status::Error);
-    }
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: a non-null component is one that fmi2Instantiate returned and the importer
-        // has not freed (the standard's contract); calls on one instance are not concurrent.
-        let comp = unsafe { &mut *(c as *mut Component) };
-        let Component {
-            instance,
-            fmu_states,
-        } = comp;
-        instance.call(f, |inst| body(inst, fmu_states))
-    }));
-    match result {
-        Ok(s) => status(s),
-        Err(_) => {
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                // SAFETY: as above.
-                let comp = unsafe { &mut *(c as *mut Component) };
-                comp.instance.fatal(f.rule().name);
-            }));
-            status(Status::Fatal)
-        }
-    }
-}
-
-/// A slice from a C array; `n > 0` with a null pointer is refused.
-fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Outcome<&'a [T]> {
-    if n == 0 {
-        return Ok(&[]);
-    }
-    if p.is_null() {
-        return Err(Fault::refuse(format!(
-            "{what} is a null pointer with {n} elements"
-        )));
-    }
-    // SAFETY: the importer passes an array of n elements (the standard's contract).
-    Ok(unsafe { std::slice::from_raw_parts(p, n) })
-}
-
-fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Outcome<&'a mut [T]> {
-    if n == 0 {
-        return Ok(&mut []);
-    }
-    if p.is_null() {
-        return Err(Fault::refuse(format!(
-            "{what} is a null pointer with {n} elements"
-        )));
-    }
-    // SAFETY: as in `slice`.
-    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-}
-
-fn out<'a, T>(p: *mut T, what: &str) -> Outcome<&'a mut T> {
-    if p.is_null() {
-        return Err(Fault::refuse(format!("{what} is a null pointer")));
-    }
-    // SAFETY: a non-null output argument points to a T (the standard's contract).
-    Ok(unsafe { &mut *p })
-}
-
-fn string<'a>(p: *const c_char) -> Option<&'a str> {
-    if p.is_null() {
-        return None;
-    }
-    // SAFETY: a non-null fmi2String is a NUL-terminated string.
-    unsafe { CStr::from_ptr(p) }.to_str().ok()
-}
-
-fn unsupported(what: &str) -> Outcome<Status> {
-    Err(Fault::refuse(what.to_string()))
 }
 
 // Inquire version numbers and set debug logging.
@@ -201,7 +102,7 @@ pub extern "C" fn fmi2Instantiate(
         let callbacks = unsafe { &*functions };
         let name = string(instance_name);
         let logger = Logger::new(
-            callbacks.logger,
+            callbacks.logger.map(Callback::Fmi2),
             callbacks.component_environment,
             name.unwrap_or("?"),
             logging_on != FMI2_FALSE,
@@ -225,7 +126,7 @@ pub extern "C" fn fmi2Instantiate(
         let Some(guid) = string(fmu_guid) else {
             return refuse("fmuGUID is a null pointer or not UTF-8");
         };
-        match Instance::<Model>::new(kind, guid, logger) {
+        match Instance::<Model>::new(Version::Fmi2, kind, guid, logger) {
             Ok(instance) => Box::into_raw(Box::new(Component {
                 instance,
                 fmu_states: HashSet::new(),
@@ -393,25 +294,6 @@ pub extern "C" fn fmi2SetString(
 
 // Getting and setting the internal FMU state.
 
-fn known_state(states: &HashSet<usize>, s: Fmi2FmuState) -> Outcome<&'static mut Snapshot<Model>> {
-    if s.is_null() {
-        return Err(Fault::refuse("FMUstate is a null pointer"));
-    }
-    if !states.contains(&(s as usize)) {
-        return Err(Fault::refuse(
-            "FMUstate was not created by this instance, or was already freed",
-        ));
-    }
-    // SAFETY: the pointer is live and owned by this instance (it is in the set).
-    Ok(unsafe { &mut *(s as *mut Snapshot<Model>) })
-}
-
-fn hand_out(states: &mut HashSet<usize>, snapshot: Snapshot<Model>) -> Fmi2FmuState {
-    let p = Box::into_raw(Box::new(snapshot)) as Fmi2FmuState;
-    states.insert(p as usize);
-    p
-}
-
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     run(c, Function::GetFmuState, |inst, states| {
@@ -509,16 +391,19 @@ pub extern "C" fn fmi2DeSerializeFMUstate(
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetDirectionalDerivative(
     c: Fmi2Component,
-    _v_unknown_ref: *const Fmi2ValueReference,
-    _n_unknown: usize,
-    _v_known_ref: *const Fmi2ValueReference,
-    _n_known: usize,
-    _dv_known: *const f64,
-    _dv_unknown: *mut f64,
+    v_unknown_ref: *const Fmi2ValueReference,
+    n_unknown: usize,
+    v_known_ref: *const Fmi2ValueReference,
+    n_known: usize,
+    dv_known: *const f64,
+    dv_unknown: *mut f64,
 ) -> Fmi2Status {
-    run(c, Function::GetDirectionalDerivative, |_, _| {
-        unsupported(
-            "directional derivatives are not provided (providesDirectionalDerivative is false)",
+    run(c, Function::GetDirectionalDerivative, |inst, _| {
+        inst.directional_derivative(
+            slice(v_unknown_ref, n_unknown, "vUnknown_ref")?,
+            slice(v_known_ref, n_known, "vKnown_ref")?,
+            slice(dv_known, n_known, "dvKnown")?,
+            slice_mut(dv_unknown, n_unknown, "dvUnknown")?,
         )
     })
 }

@@ -1,17 +1,18 @@
 //! The generic FMI instance: life cycle and state machine, logging, variable access through the
-//! table, FMU state, the Model Exchange calls and the Co-Simulation driver. Generic over
-//! [`FmiModel`]; the C adapters in `fmi2.rs` only translate arguments and call in here.
+//! table, FMU state, the Model Exchange calls and the Co-Simulation driver (with FMI 3.0's event
+//! mode and early return). Generic over [`FmiModel`] and serving both versions; the C adapters
+//! in `fmi2.rs` and `fmi3.rs` only translate arguments and call in here.
 
 use serde::{Deserialize, Serialize};
 
 use super::fmu_state;
 use super::logging::{Category, Logger};
 use super::model_description;
-use super::model_interface::{FmiModel, Kind, ModelError};
-use super::state_machine::{Function, Interface, MachineState};
-use super::variables::{Causality, Initial, VarType, Variability, Variable};
+use super::model_interface::{FmiModel, Kind, ModelError, Version};
+use super::state_machine::{Entry, Interface, MachineState};
+use super::variables::{Causality, Initial, Role, VarType, Variability, Variable};
 
-/// `fmi2Status`.
+/// `fmi2Status` / `fmi3Status` (the same numbers; `Pending` is FMI 2.0 only).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 #[repr(i32)]
 pub enum Status {
@@ -70,6 +71,15 @@ pub struct EventInfo {
     pub values_changed: bool,
 }
 
+/// What a co-simulation step reports (FMI 3.0 `fmi3DoStep`'s output arguments).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StepInfo {
+    pub event_handling_needed: bool,
+    pub terminate_simulation: bool,
+    pub early_return: bool,
+    pub last_successful_time: f64,
+}
+
 /// Everything an FMU state captures: the instance's FMI data and the model.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(bound(
@@ -85,7 +95,11 @@ pub struct Snapshot<M> {
 }
 
 pub struct Instance<M: FmiModel> {
+    version: Version,
     kind: Kind,
+    /// FMI 3.0 CS: the importer handles events in Event Mode and accepts early returns.
+    event_mode_used: bool,
+    early_return_allowed: bool,
     logger: Logger,
     state: MachineState,
     time: f64,
@@ -101,16 +115,27 @@ fn same_time(a: f64, b: f64) -> bool {
 }
 
 impl<M: FmiModel> Instance<M> {
-    /// `fmi2Instantiate` after the C adapter has checked the pointers.
-    pub fn new(kind: Kind, guid: &str, logger: Logger) -> Result<Self, String> {
-        let own = model_description::guid();
-        if guid != own {
-            let message = format!("fmi2Instantiate: GUID {guid} does not match this FMU's {own}");
+    /// `fmi2Instantiate` / `fmi3Instantiate…` after the C adapter has checked the pointers:
+    /// `token` must be this FMU's guid (FMI 2.0) or instantiation token (FMI 3.0).
+    pub fn new(version: Version, kind: Kind, token: &str, logger: Logger) -> Result<Self, String> {
+        let (own, what, function) = match version {
+            Version::Fmi2 => (model_description::guid(), "GUID", "fmi2Instantiate"),
+            Version::Fmi3 => (
+                model_description::instantiation_token(),
+                "instantiationToken",
+                "fmi3Instantiate",
+            ),
+        };
+        if token != own {
+            let message = format!("{function}: {what} {token} does not match this FMU's {own}");
             logger.log(Status::Error as i32, Category::StatusError, &message);
             return Err(message);
         }
         Ok(Self {
+            version,
             kind,
+            event_mode_used: false,
+            early_return_allowed: false,
             logger,
             state: MachineState::Instantiated,
             time: 0.0,
@@ -123,6 +148,23 @@ impl<M: FmiModel> Instance<M> {
 
     pub fn kind(&self) -> Kind {
         self.kind
+    }
+
+    pub fn version(&self) -> Version {
+        self.version
+    }
+
+    /// FMI 3.0 CS: what the importer said at instantiation.
+    pub fn set_cosimulation_options(&mut self, event_mode_used: bool, early_return_allowed: bool) {
+        self.event_mode_used = event_mode_used;
+        self.early_return_allowed = early_return_allowed;
+    }
+
+    fn state_name(&self) -> &'static str {
+        match self.version {
+            Version::Fmi2 => self.state.name(),
+            Version::Fmi3 => self.state.name3(),
+        }
     }
 
     pub fn state(&self) -> MachineState {
@@ -147,13 +189,17 @@ impl<M: FmiModel> Instance<M> {
 
     /// Runs `body` as function `f`: checks the interface and the state table first, logs and
     /// maps a fault, and moves to the error state when the fault says so.
-    pub fn call(&mut self, f: Function, body: impl FnOnce(&mut Self) -> Outcome<Status>) -> Status {
+    pub fn call<F: Entry>(
+        &mut self,
+        f: F,
+        body: impl FnOnce(&mut Self) -> Outcome<Status>,
+    ) -> Status {
         let rule = f.rule();
         if self.log_enabled(Category::All) {
             self.log(
                 Status::Ok,
                 Category::All,
-                &format!("{} in state {}", rule.name, self.state.name()),
+                &format!("{} in state {}", rule.name, self.state_name()),
             );
         }
         let interface_ok = matches!(
@@ -171,7 +217,7 @@ impl<M: FmiModel> Instance<M> {
             return Status::Error;
         }
         if !f.allowed_in(self.state) {
-            let message = format!("{}: not allowed in state {}", rule.name, self.state.name());
+            let message = format!("{}: not allowed in state {}", rule.name, self.state_name());
             self.log(Status::Error, Category::StatusError, &message);
             return Status::Error;
         }
@@ -255,8 +301,15 @@ impl<M: FmiModel> Instance<M> {
             .map_err(|e| Fault::error(e.0))?;
         self.state = match self.kind {
             Kind::ModelExchange => MachineState::EventMode,
+            Kind::CoSimulation if self.event_mode_used => MachineState::EventMode,
             Kind::CoSimulation => MachineState::StepComplete,
         };
+        Ok(Status::Ok)
+    }
+
+    /// `fmi3EnterStepMode` (CS): from Initialization Mode (without event mode) or Event Mode.
+    pub fn enter_step_mode(&mut self) -> Outcome<Status> {
+        self.state = MachineState::StepComplete;
         Ok(Status::Ok)
     }
 
@@ -311,24 +364,28 @@ impl<M: FmiModel> Instance<M> {
         }
         let why = match (v.causality, v.variability) {
             (Causality::Parameter, Variability::Fixed) => {
-                "a fixed parameter can only be set before fmi2ExitInitializationMode"
+                "a fixed parameter can only be set before ExitInitializationMode"
             }
             (Causality::Local, _) if v.initial == Initial::Exact => {
-                "a start value can only be set before fmi2ExitInitializationMode (ME: use fmi2SetContinuousStates)"
+                "a start value can only be set before ExitInitializationMode (ME: use SetContinuousStates)"
             }
             _ => "it is computed by the FMU",
         };
         Err(Fault::refuse(format!(
             "cannot set {} in state {}: {why}",
             v.name,
-            self.state.name()
+            self.state_name()
         )))
     }
 
     pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> Outcome<Status> {
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let v = self.lookup(VarType::Real, *vr)?;
-            *slot = self.model.get_real(v.key)?;
+            *slot = if v.role == Role::Independent {
+                self.time
+            } else {
+                self.model.get_real(v.key)?
+            };
         }
         Ok(Status::Ok)
     }
@@ -380,6 +437,57 @@ impl<M: FmiModel> Instance<M> {
                 "no {ty} variable has value reference {vr}"
             ))),
         }
+    }
+
+    /// Directional derivatives (`fmi2GetDirectionalDerivative`, `fmi3GetDirectionalDerivative`):
+    /// unknowns and knowns by value reference, both Real; the model computes them exactly.
+    pub fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Outcome<Status> {
+        if !super::model_description::PROVIDES_DIRECTIONAL_DERIVATIVES {
+            return Err(Fault::refuse("directional derivatives are not provided"));
+        }
+        if seed.len() != knowns.len() || out.len() != unknowns.len() {
+            return Err(Fault::refuse(
+                "seed and sensitivity lengths must match the references",
+            ));
+        }
+        if let Some(bad) = seed.iter().find(|s| !s.is_finite()) {
+            return Err(Fault::refuse(format!("seed value {bad} is not finite")));
+        }
+        let keys = |vrs: &[u32]| -> Outcome<Vec<super::variables::Var>> {
+            vrs.iter()
+                .map(|&vr| self.lookup(VarType::Real, vr).map(|v| v.key))
+                .collect()
+        };
+        let (u, k) = (keys(unknowns)?, keys(knowns)?);
+        self.model.directional_derivative(&u, &k, seed, out)?;
+        Ok(Status::Ok)
+    }
+
+    /// The value references a variable depends on (`ModelStructure`), for
+    /// `fmi3GetVariableDependencies`.
+    pub fn dependencies(&self, vr: u32) -> Outcome<Vec<u32>> {
+        let v = M::variables()
+            .iter()
+            .find(|v| v.vr == vr)
+            .ok_or_else(|| Fault::refuse(format!("no variable has value reference {vr}")))?;
+        let deps = v.depends_on.ok_or_else(|| {
+            Fault::refuse(format!(
+                "{} has no dependency information (it is not a continuous unknown)",
+                v.name
+            ))
+        })?;
+        let mut vrs: Vec<u32> = deps
+            .iter()
+            .filter_map(|k| M::variables().iter().find(|r| r.key == *k).map(|r| r.vr))
+            .collect();
+        vrs.sort_unstable();
+        Ok(vrs)
     }
 
     // FMU state.
@@ -438,6 +546,11 @@ impl<M: FmiModel> Instance<M> {
     }
 
     pub fn enter_event_mode(&mut self) -> Outcome<Status> {
+        if self.kind == Kind::CoSimulation && !self.event_mode_used {
+            return Err(Fault::refuse(
+                "Event Mode is available in Co-Simulation only when instantiated with eventModeUsed",
+            ));
+        }
         self.state = MachineState::EventMode;
         Ok(Status::Ok)
     }
@@ -505,7 +618,14 @@ impl<M: FmiModel> Instance<M> {
 
     // Co-Simulation.
 
+    /// FMI 2.0 `fmi2DoStep`: every event handled inside the step.
     pub fn do_step(&mut self, current: f64, h: f64) -> Outcome<Status> {
+        self.do_step3(current, h).map(|_| Status::Ok)
+    }
+
+    /// FMI 3.0 `fmi3DoStep`: with event mode and early return allowed, stops at the first
+    /// event instant and asks for event handling; otherwise as FMI 2.0.
+    pub fn do_step3(&mut self, current: f64, h: f64) -> Outcome<StepInfo> {
         if !h.is_finite() || h <= 0.0 {
             return Err(Fault::refuse(format!(
                 "communication step size {h} is not a positive finite number"
@@ -527,17 +647,34 @@ impl<M: FmiModel> Instance<M> {
             )));
         }
         let target = target.max(self.time);
-        let events = self
+        let stop_at_event = self.event_mode_used && self.early_return_allowed;
+        let outcome = self
             .model
-            .do_step(self.time, target)
+            .do_step(self.time, target, stop_at_event)
             .map_err(|e| Fault::error(e.0))?;
-        self.time = target;
         if self.log_enabled(Category::Events) {
-            for m in &events {
+            for m in &outcome.events {
                 self.log(Status::Ok, Category::Events, m);
             }
         }
-        Ok(Status::Ok)
+        match outcome.event_time {
+            Some(t) => {
+                self.time = t;
+                Ok(StepInfo {
+                    event_handling_needed: true,
+                    terminate_simulation: false,
+                    early_return: t < target,
+                    last_successful_time: t,
+                })
+            }
+            None => {
+                self.time = target;
+                Ok(StepInfo {
+                    last_successful_time: target,
+                    ..StepInfo::default()
+                })
+            }
+        }
     }
 
     pub fn start_time(&self) -> f64 {

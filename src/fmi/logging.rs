@@ -1,6 +1,6 @@
-//! Log categories and the call into the importer's C-variadic, printf-formatted logger: always
-//! with the format `"%s"` and the message as its argument, so a `%` in a message is never read
-//! as a directive.
+//! Log categories and the call into the importer's logger: FMI 2.0's C-variadic,
+//! printf-formatted one always with the format `"%s"` and the message as its argument, so a `%`
+//! in a message is never read as a directive; FMI 3.0's plain one with the message.
 
 use std::ffi::{CString, c_char, c_int, c_void};
 
@@ -10,14 +10,14 @@ pub const CATEGORIES: [(&str, &str); 5] = [
         "logEvents",
         "Impacts, bypasses, releases and the steps that contain them",
     ),
-    ("logStatusWarning", "Calls that return fmi2Warning"),
+    ("logStatusWarning", "Calls that return a warning"),
     (
         "logStatusError",
-        "Calls that return fmi2Error (on unless switched off)",
+        "Calls that return an error (on unless switched off)",
     ),
     (
         "logStatusFatal",
-        "Calls that return fmi2Fatal (on unless switched off)",
+        "Calls that return a fatal error (on unless switched off)",
     ),
     ("logAll", "Every call into the FMU"),
 ];
@@ -45,10 +45,20 @@ impl Category {
 pub type LoggerFn =
     unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
 
+/// `fmi3LogMessageCallback`: `void (*)(env, status, category, message)`.
+pub type Logger3Fn = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
+
+/// The importer's callback, of either version.
+#[derive(Debug, Clone, Copy)]
+pub enum Callback {
+    Fmi2(LoggerFn),
+    Fmi3(Logger3Fn),
+}
+
 /// The importer's logger, the instance name, and which categories are on.
 #[derive(Debug)]
 pub struct Logger {
-    callback: Option<LoggerFn>,
+    callback: Option<Callback>,
     environment: *mut c_void,
     instance_name: CString,
     enabled: u32,
@@ -64,7 +74,7 @@ impl Logger {
     /// Errors, fatal errors and warnings are on from the start; `logging_on` adds `logEvents`.
     /// `logAll` (a line per call) is on only when asked for by name in `fmi2SetDebugLogging`.
     pub fn new(
-        callback: Option<LoggerFn>,
+        callback: Option<Callback>,
         environment: *mut c_void,
         instance_name: &str,
         logging_on: bool,
@@ -121,18 +131,29 @@ impl Logger {
         };
         let message = c_string(message);
         let category = c_string(category.name());
-        // SAFETY: the importer gave us this callback for this purpose; every pointer is a valid
-        // NUL-terminated string living across the call; the format "%s" consumes exactly the
-        // one vararg, a `char*`.
-        unsafe {
-            callback(
-                self.environment,
-                self.instance_name.as_ptr(),
-                status,
-                category.as_ptr(),
-                c"%s".as_ptr(),
-                message.as_ptr(),
-            );
+        match callback {
+            // SAFETY: the importer gave us this callback for this purpose; every pointer is a
+            // valid NUL-terminated string living across the call; the format "%s" consumes
+            // exactly the one vararg, a `char*`.
+            Callback::Fmi2(f) => unsafe {
+                f(
+                    self.environment,
+                    self.instance_name.as_ptr(),
+                    status,
+                    category.as_ptr(),
+                    c"%s".as_ptr(),
+                    message.as_ptr(),
+                );
+            },
+            // SAFETY: as above; FMI 3.0's logger takes the message as it is.
+            Callback::Fmi3(f) => unsafe {
+                f(
+                    self.environment,
+                    status,
+                    category.as_ptr(),
+                    message.as_ptr(),
+                );
+            },
         }
     }
 }

@@ -1,4 +1,5 @@
-//! The FMI 2.0 layer: the valve as a Functional Mock-up Unit (Model Exchange and Co-Simulation).
+//! The FMI layer: the valve as a Functional Mock-up Unit, FMI 2.0 and FMI 3.0 (Model Exchange and
+//! Co-Simulation; FMI 3.0 CS with event mode and early return), from one shared library.
 //!
 //! - [`variables`]: the one table of variables (value references, causality, start values);
 //! - [`model_description`]: `modelDescription.xml` generated from it, and the guid;
@@ -6,7 +7,9 @@
 //! - [`state_machine`]: the allowed-state table per function;
 //! - [`instance`]: the generic instance (life cycle, logging, FMU state, ME calls, CS driver);
 //! - [`fmu_state`]: the versioned, checked serialization of FMU states;
-//! - [`fmi2`]: the 44 `extern "C"` functions of `fmi2Functions.h`.
+//! - [`abi`]: what the adapters share (component, panic wrapper, pointer checks);
+//! - [`fmi2`]: the 44 `extern "C"` functions of `fmi2Functions.h`;
+//! - [`fmi3`]: the 75 `extern "C"` functions of `fmi3Functions.h`.
 //!
 //! The physics is reached only through `crate::model` and `crate::sim`: this layer computes none.
 #![deny(
@@ -17,7 +20,9 @@
     clippy::unimplemented
 )]
 
+pub mod abi;
 pub mod fmi2;
+pub mod fmi3;
 pub mod fmu_state;
 pub mod instance;
 pub mod logging;

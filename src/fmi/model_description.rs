@@ -1,6 +1,8 @@
-//! `modelDescription.xml`, generated from the variable table with quick-xml. The guid is a
-//! 128-bit FNV-1a hash of the description without it, so it changes whenever the description
-//! does; the shared library computes the same guid and refuses instantiation with another.
+//! `modelDescription.xml` of both FMUs, generated from the variable table with quick-xml: FMI 2.0
+//! ([`model_description`]) and FMI 3.0 ([`model_description_fmi3`]). The FMI 2.0 guid and the
+//! FMI 3.0 instantiation token are 128-bit FNV-1a hashes of their description without them, so
+//! they change whenever the description does; the shared library computes the same values and
+//! refuses instantiation with others.
 
 use std::io;
 
@@ -8,11 +10,14 @@ use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, Event};
 
 use super::logging::CATEGORIES;
-use super::variables::{Initial, Role, VARIABLES, Var, VarType, Variable, index};
+use super::variables::{Initial, Role, VARIABLES, Var, VarType, Variable, index, vr};
 
 pub const MODEL_NAME: &str = "ReliefValve";
 pub const MODEL_IDENTIFIER: &str = "ReliefValve";
 pub const FMI_VERSION: &str = "2.0";
+pub const FMI3_VERSION: &str = "3.0";
+/// Whether the FMUs provide directional derivatives (the analytic Jacobian).
+pub const PROVIDES_DIRECTIONAL_DERIVATIVES: bool = true;
 pub const NUMBER_OF_EVENT_INDICATORS: usize = 2;
 
 /// The default experiment (issue 3): 0 → 20 with a step of 1e-3.
@@ -125,6 +130,7 @@ fn generate(guid: &str) -> io::Result<String> {
                 ("canNotUseMemoryManagementFunctions", "true"),
                 ("canGetAndSetFMUstate", "true"),
                 ("canSerializeFMUstate", "true"),
+                ("providesDirectionalDerivative", flag(PROVIDES_DIRECTIONAL_DERIVATIVES)),
             ];
             w.create_element("ModelExchange")
                 .with_attributes(common)
@@ -176,6 +182,151 @@ fn generate(guid: &str) -> io::Result<String> {
     Ok(text)
 }
 
+fn dependencies3(deps: &[Var]) -> String {
+    let mut vrs: Vec<u32> = deps.iter().filter_map(|&k| vr(k)).collect();
+    vrs.sort_unstable();
+    vrs.iter()
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn write_variable3<W: io::Write>(w: &mut Writer<W>, v: &Variable) -> io::Result<()> {
+    let vr_text = v.vr.to_string();
+    let mut attrs: Vec<(&str, String)> = vec![
+        ("name", v.name.to_string()),
+        ("valueReference", vr_text),
+        ("description", v.description.to_string()),
+        ("causality", v.causality.name().to_string()),
+        ("variability", v.variability.name().to_string()),
+    ];
+    if let Some(initial) = v.initial.name() {
+        attrs.push(("initial", initial.to_string()));
+    }
+    if v.initial.has_start()
+        && let Some(start) = v.start
+    {
+        let text = match v.ty {
+            VarType::Real => number(start),
+            VarType::Integer => format!("{}", start as i64),
+        };
+        attrs.push(("start", text));
+    }
+    if let Some(nominal) = v.nominal {
+        attrs.push(("nominal", number(nominal)));
+    }
+    if let Role::Derivative(of) = v.role {
+        attrs.push((
+            "derivative",
+            vr(of).map(|i| i.to_string()).unwrap_or_default(),
+        ));
+    }
+    w.create_element(v.ty.fmi3_name())
+        .with_attributes(attrs.iter().map(|(k, s)| (*k, s.as_str())))
+        .write_empty()?;
+    Ok(())
+}
+
+fn write_unknowns3<W: io::Write>(
+    w: &mut Writer<W>,
+    tag: &str,
+    rows: &[&Variable],
+    with_deps: bool,
+) -> io::Result<()> {
+    for v in rows {
+        let vr_text = v.vr.to_string();
+        let mut el = w
+            .create_element(tag)
+            .with_attribute(("valueReference", vr_text.as_str()));
+        let deps = v.depends_on.filter(|_| with_deps).map(dependencies3);
+        if let Some(d) = &deps {
+            el = el.with_attribute(("dependencies", d.as_str()));
+        }
+        el.write_empty()?;
+    }
+    Ok(())
+}
+
+fn flag(b: bool) -> &'static str {
+    if b { "true" } else { "false" }
+}
+
+fn generate3(token: &str) -> io::Result<String> {
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    let version = env!("CARGO_PKG_VERSION");
+    let dd = flag(PROVIDES_DIRECTIONAL_DERIVATIVES);
+    w.create_element("fmiModelDescription")
+        .with_attribute(("fmiVersion", FMI3_VERSION))
+        .with_attribute(("modelName", MODEL_NAME))
+        .with_attribute(("instantiationToken", token))
+        .with_attribute((
+            "description",
+            "Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass",
+        ))
+        .with_attribute(("version", version))
+        .with_attribute(("generationTool", concat!("relief_valve ", env!("CARGO_PKG_VERSION"))))
+        .with_attribute(("variableNamingConvention", "flat"))
+        .write_inner_content(|w| {
+            let common = [
+                ("modelIdentifier", MODEL_IDENTIFIER),
+                ("canGetAndSetFMUState", "true"),
+                ("canSerializeFMUState", "true"),
+                ("providesDirectionalDerivatives", dd),
+            ];
+            w.create_element("ModelExchange")
+                .with_attributes(common)
+                .with_attribute(("needsCompletedIntegratorStep", "false"))
+                .write_empty()?;
+            w.create_element("CoSimulation")
+                .with_attributes(common)
+                .with_attribute(("canHandleVariableCommunicationStepSize", "true"))
+                .with_attribute(("hasEventMode", "true"))
+                .with_attribute(("mightReturnEarlyFromDoStep", "true"))
+                .write_empty()?;
+            w.create_element("LogCategories").write_inner_content(|w| {
+                for (name, description) in CATEGORIES {
+                    w.create_element("Category")
+                        .with_attribute(("name", name))
+                        .with_attribute(("description", description))
+                        .write_empty()?;
+                }
+                Ok(())
+            })?;
+            let (start, stop, tol, step) = (number(START_TIME), number(STOP_TIME), number(TOLERANCE), number(STEP_SIZE));
+            w.create_element("DefaultExperiment")
+                .with_attribute(("startTime", start.as_str()))
+                .with_attribute(("stopTime", stop.as_str()))
+                .with_attribute(("tolerance", tol.as_str()))
+                .with_attribute(("stepSize", step.as_str()))
+                .write_empty()?;
+            w.create_element("ModelVariables").write_inner_content(|w| {
+                for v in VARIABLES {
+                    write_variable3(w, v)?;
+                }
+                Ok(())
+            })?;
+            let outputs: Vec<&Variable> = VARIABLES.iter().filter(|v| v.role == Role::Output).collect();
+            let ders: Vec<&Variable> = VARIABLES.iter().filter(|v| matches!(v.role, Role::Derivative(_))).collect();
+            let initial: Vec<&Variable> = VARIABLES
+                .iter()
+                .filter(|v| matches!(v.role, Role::Output | Role::Derivative(_)) && v.initial == Initial::Calculated)
+                .collect();
+            let indicators: Vec<&Variable> = VARIABLES.iter().filter(|v| v.role == Role::EventIndicator).collect();
+            w.create_element("ModelStructure").write_inner_content(|w| {
+                write_unknowns3(w, "Output", &outputs, true)?;
+                write_unknowns3(w, "ContinuousStateDerivative", &ders, true)?;
+                write_unknowns3(w, "InitialUnknown", &initial, false)?;
+                write_unknowns3(w, "EventIndicator", &indicators, true)?;
+                Ok(())
+            })?;
+            Ok(())
+        })?;
+    let mut text = String::from_utf8(w.into_inner()).map_err(io::Error::other)?;
+    text.push('\n');
+    Ok(text)
+}
+
 /// 128-bit FNV-1a.
 fn fnv1a_128(bytes: &[u8]) -> u128 {
     const OFFSET: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
@@ -204,6 +355,20 @@ pub fn guid() -> String {
         // Writing to a Vec cannot fail; should it, no importer's guid can match this one.
         Err(_) => GUID_PLACEHOLDER.to_string(),
     }
+}
+
+/// The FMI 3.0 instantiation token: the hash of the FMI 3.0 description generated with a
+/// placeholder token.
+pub fn instantiation_token() -> String {
+    match generate3(GUID_PLACEHOLDER) {
+        Ok(text) => guid_of(fnv1a_128(text.as_bytes())),
+        Err(_) => GUID_PLACEHOLDER.to_string(),
+    }
+}
+
+/// The complete FMI 3.0 `modelDescription.xml`.
+pub fn model_description_fmi3() -> io::Result<String> {
+    generate3(&instantiation_token())
 }
 
 /// The complete `modelDescription.xml`.

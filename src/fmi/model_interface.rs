@@ -15,6 +15,13 @@ pub enum Kind {
     CoSimulation,
 }
 
+/// The version of the FMI standard an instance serves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub enum Version {
+    Fmi2,
+    Fmi3,
+}
+
 /// A refusal by the model, with the message to log.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelError(pub String);
@@ -32,6 +39,16 @@ pub struct EventOutcome {
     pub states_changed: bool,
     /// What happened, for the `logEvents` category.
     pub messages: Vec<String>,
+}
+
+/// The outcome of a co-simulation step.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct StepOutcome {
+    /// What happened, for the `logEvents` category.
+    pub events: Vec<String>,
+    /// With `stop_at_event`: the time of the event instant the step stopped at (before the
+    /// target), the outputs showing the left limit until the next event update.
+    pub event_time: Option<f64>,
 }
 
 pub trait FmiModel: Clone + Serialize + DeserializeOwned {
@@ -65,7 +82,23 @@ pub trait FmiModel: Clone + Serialize + DeserializeOwned {
     fn event_indicators(&self, z: &mut [f64]);
     fn event_update(&mut self, time: f64) -> Result<EventOutcome, ModelError>;
 
+    /// Directional derivatives: `out[i] = Σ_j ∂unknowns[i]/∂knowns[j] · seed[j]`, exact, at
+    /// the current state and mode (the slices have matching lengths).
+    fn directional_derivative(
+        &self,
+        unknowns: &[Var],
+        knowns: &[Var],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), ModelError>;
+
     // Co-Simulation.
-    /// Advances from `from` to `to` with every event inside the step; returns the event log.
-    fn do_step(&mut self, from: f64, to: f64) -> Result<Vec<String>, ModelError>;
+    /// Advances from `from` to `to` with every event inside the step, or, with
+    /// `stop_at_event`, only up to the first event instant (FMI 3.0 early return).
+    fn do_step(
+        &mut self,
+        from: f64,
+        to: f64,
+        stop_at_event: bool,
+    ) -> Result<StepOutcome, ModelError>;
 }

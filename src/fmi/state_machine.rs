@@ -1,8 +1,13 @@
-//! The FMI 2.0 state machine (ME §3.2.3, CS §4.2.4) as a table: one bitmask of allowed states
-//! per function, as in the Reference-FMUs' `fmi2Functions.c`. A call outside its mask is refused
-//! with `fmi2Error` before it reaches the instance.
+//! The FMI state machines as tables: one bitmask of allowed states per function, as in the
+//! Reference-FMUs' `fmi2Functions.c`/`fmi3Functions.c` — FMI 2.0 (ME §3.2.3, CS §4.2.4) in
+//! [`Function`], FMI 3.0 (§3.2, §4.2 of the 3.0 standard) in [`Function3`]. A call outside its
+//! mask is refused with an error status before it reaches the instance.
+//!
+//! The states are shared: FMI 3.0's Step Mode is FMI 2.0's `StepComplete`; FMI 3.0's
+//! Configuration, Intermediate Update, Clock Activation and Step Discarded states are never
+//! entered by this FMU (no structural parameters, no intermediate update, no clocks, no discard).
 
-/// The states of an FMI 2.0 instance, as bits.
+/// The states of an instance, as bits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[repr(u32)]
 pub enum MachineState {
@@ -22,6 +27,15 @@ pub enum MachineState {
 impl MachineState {
     pub fn bit(self) -> u32 {
         self as u32
+    }
+
+    /// The name in FMI 3.0's terms.
+    pub fn name3(self) -> &'static str {
+        match self {
+            MachineState::StepComplete => "StepMode",
+            MachineState::StepFailed => "StepDiscarded",
+            other => other.name(),
+        }
     }
 
     pub fn name(self) -> &'static str {
@@ -112,6 +126,15 @@ pub enum Function {
     GetStringStatus,
 }
 
+/// A function of a state table.
+pub trait Entry: Copy {
+    fn rule(self) -> Rule;
+
+    fn allowed_in(self, state: MachineState) -> bool {
+        self.rule().allowed & state.bit() != 0
+    }
+}
+
 /// One row of the table: the C name, the interface, the allowed states.
 pub struct Rule {
     pub name: &'static str,
@@ -127,9 +150,9 @@ const fn rule(name: &'static str, interface: Interface, allowed: u32) -> Rule {
     }
 }
 
-impl Function {
+impl Entry for Function {
     /// The table.
-    pub fn rule(self) -> Rule {
+    fn rule(self) -> Rule {
         use Function as F;
         use Interface::{CoSimulation as Cs, Common as C, ModelExchange as Me};
         match self {
@@ -237,9 +260,138 @@ impl Function {
             ),
         }
     }
+}
 
-    pub fn allowed_in(self, state: MachineState) -> bool {
-        self.rule().allowed & state.bit() != 0
+/// The functions of `fmi3Functions.h` that take an instance (FMI 3.0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Function3 {
+    SetDebugLogging,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    EnterEventMode,
+    Terminate,
+    Reset,
+    GetFloat64,
+    GetInt32,
+    /// Every other getter of a type this FMU has no variable of.
+    GetOther(&'static str),
+    SetFloat64,
+    SetInt32,
+    SetOther(&'static str),
+    GetNumberOfVariableDependencies,
+    GetVariableDependencies,
+    GetFmuState,
+    SetFmuState,
+    FreeFmuState,
+    SerializedFmuStateSize,
+    SerializeFmuState,
+    DeserializeFmuState,
+    GetDirectionalDerivative,
+    GetAdjointDerivative,
+    EnterConfigurationMode,
+    ExitConfigurationMode,
+    /// Clock functions: this FMU has no clocks.
+    Clock(&'static str),
+    EvaluateDiscreteStates,
+    UpdateDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetContinuousStateDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
+    GetNumberOfEventIndicators,
+    GetNumberOfContinuousStates,
+    EnterStepMode,
+    GetOutputDerivatives,
+    DoStep,
+    ActivateModelPartition,
+}
+
+const STEP: u32 = STEP_COMPLETE;
+const GET3: u32 = INIT | EVENT | CONT | STEP | STEP_FAILED | TERMINATED | ERROR;
+const SET3_FLOAT: u32 = INSTANTIATED | INIT | EVENT | CONT | STEP | TERMINATED;
+const SET3_OTHER: u32 = INSTANTIATED | INIT | EVENT | STEP | TERMINATED;
+
+impl Entry for Function3 {
+    fn rule(self) -> Rule {
+        use Function3 as F;
+        use Interface::{CoSimulation as Cs, Common as C, ModelExchange as Me};
+        match self {
+            F::SetDebugLogging => rule("fmi3SetDebugLogging", C, ANY),
+            F::EnterInitializationMode => rule("fmi3EnterInitializationMode", C, INSTANTIATED),
+            F::ExitInitializationMode => rule("fmi3ExitInitializationMode", C, INIT),
+            F::EnterEventMode => rule("fmi3EnterEventMode", C, CONT | STEP),
+            F::Terminate => rule("fmi3Terminate", C, EVENT | CONT | STEP | STEP_FAILED),
+            F::Reset => rule("fmi3Reset", C, ANY),
+            F::GetFloat64 => rule("fmi3GetFloat64", C, GET3),
+            F::GetInt32 => rule("fmi3GetInt32", C, GET3),
+            F::GetOther(name) => rule(name, C, GET3),
+            F::SetFloat64 => rule("fmi3SetFloat64", C, SET3_FLOAT),
+            F::SetInt32 => rule("fmi3SetInt32", C, SET3_OTHER),
+            F::SetOther(name) => rule(name, C, SET3_OTHER),
+            F::GetNumberOfVariableDependencies => {
+                rule("fmi3GetNumberOfVariableDependencies", C, ANY)
+            }
+            F::GetVariableDependencies => rule("fmi3GetVariableDependencies", C, ANY),
+            F::GetFmuState => rule("fmi3GetFMUState", C, ANY),
+            F::SetFmuState => rule("fmi3SetFMUState", C, ANY),
+            F::FreeFmuState => rule("fmi3FreeFMUState", C, ANY),
+            F::SerializedFmuStateSize => rule("fmi3SerializedFMUStateSize", C, ANY),
+            F::SerializeFmuState => rule("fmi3SerializeFMUState", C, ANY),
+            F::DeserializeFmuState => rule("fmi3DeserializeFMUState", C, ANY),
+            F::GetDirectionalDerivative => rule(
+                "fmi3GetDirectionalDerivative",
+                C,
+                INIT | EVENT | CONT | STEP | TERMINATED | ERROR,
+            ),
+            F::GetAdjointDerivative => rule(
+                "fmi3GetAdjointDerivative",
+                C,
+                INIT | EVENT | CONT | STEP | TERMINATED | ERROR,
+            ),
+            F::EnterConfigurationMode => rule("fmi3EnterConfigurationMode", C, INSTANTIATED | STEP),
+            F::ExitConfigurationMode => rule("fmi3ExitConfigurationMode", C, ANY),
+            F::Clock(name) => rule(name, C, ANY),
+            F::EvaluateDiscreteStates => rule("fmi3EvaluateDiscreteStates", C, EVENT),
+            F::UpdateDiscreteStates => rule("fmi3UpdateDiscreteStates", C, EVENT),
+            F::EnterContinuousTimeMode => rule("fmi3EnterContinuousTimeMode", Me, EVENT),
+            F::CompletedIntegratorStep => rule("fmi3CompletedIntegratorStep", Me, CONT),
+            F::SetTime => rule("fmi3SetTime", Me, EVENT | CONT),
+            F::SetContinuousStates => rule("fmi3SetContinuousStates", Me, EVENT | CONT),
+            F::GetContinuousStateDerivatives => rule(
+                "fmi3GetContinuousStateDerivatives",
+                Me,
+                INIT | EVENT | CONT | TERMINATED | ERROR,
+            ),
+            F::GetEventIndicators => rule(
+                "fmi3GetEventIndicators",
+                Me,
+                INIT | EVENT | CONT | TERMINATED | ERROR,
+            ),
+            F::GetContinuousStates => rule(
+                "fmi3GetContinuousStates",
+                Me,
+                INIT | EVENT | CONT | TERMINATED | ERROR,
+            ),
+            F::GetNominalsOfContinuousStates => rule(
+                "fmi3GetNominalsOfContinuousStates",
+                Me,
+                INSTANTIATED | INIT | EVENT | CONT | TERMINATED | ERROR,
+            ),
+            F::GetNumberOfEventIndicators => rule("fmi3GetNumberOfEventIndicators", C, ANY),
+            F::GetNumberOfContinuousStates => rule("fmi3GetNumberOfContinuousStates", C, ANY),
+            F::EnterStepMode => rule("fmi3EnterStepMode", Cs, INIT | EVENT),
+            F::GetOutputDerivatives => rule(
+                "fmi3GetOutputDerivatives",
+                Cs,
+                STEP | STEP_FAILED | TERMINATED | ERROR,
+            ),
+            F::DoStep => rule("fmi3DoStep", Cs, STEP),
+            F::ActivateModelPartition => rule("fmi3ActivateModelPartition", C, ANY),
+        }
     }
 }
 
@@ -256,5 +408,16 @@ mod tests {
         assert!(Function::FreeInstance.allowed_in(S::Fatal));
         assert!(!Function::Reset.allowed_in(S::Fatal));
         assert!(Function::Reset.allowed_in(S::Error));
+    }
+
+    #[test]
+    fn the_fmi3_table_follows_the_standard_at_a_few_points() {
+        assert!(Function3::DoStep.allowed_in(S::StepComplete));
+        assert!(!Function3::DoStep.allowed_in(S::EventMode));
+        assert!(Function3::EnterStepMode.allowed_in(S::EventMode));
+        assert!(Function3::EnterEventMode.allowed_in(S::StepComplete));
+        assert!(!Function3::UpdateDiscreteStates.allowed_in(S::StepComplete));
+        assert!(!Function3::GetFloat64.allowed_in(S::Instantiated));
+        assert!(!Function3::Reset.allowed_in(S::Fatal));
     }
 }

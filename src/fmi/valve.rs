@@ -5,9 +5,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::model_interface::{EventOutcome, FmiModel, Kind, ModelError};
+use super::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
 use super::variables::{self, Var, Variable};
-use crate::model::{LIFT, PRESSURE, ReliefValve, State, VELOCITY, ValveParams, flight, params};
+use crate::model::{
+    LIFT, PRESSURE, ReliefValve, State, VELOCITY, ValveParams, flight, jacobian, params,
+};
 use crate::sim::{
     Event, EventKind, HybridModel, ImpactPolicy, Mode, SimOptions, Simulator, events,
 };
@@ -62,6 +64,30 @@ pub struct ValveFmu {
     scale: f64,
     counts: EventCounts,
     sim: Option<Simulator<ReliefValve, 3>>,
+    /// FMI 3.0 Co-Simulation in event mode, after an early return at events: what the outputs
+    /// show until the importer handles the events in Event Mode (the values just before them,
+    /// the left limit). The simulator has already taken the transitions.
+    left_limit: Option<LeftLimit>,
+}
+
+/// The observable values just before an event instant.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct LeftLimit {
+    y: State<3>,
+    mode: Mode,
+    counts: EventCounts,
+}
+
+/// Records the state before the first event of a step.
+#[derive(Default)]
+struct StepEvents {
+    events: Vec<Event<3>>,
+}
+
+impl crate::sim::Observer<3> for StepEvents {
+    fn on_event(&mut self, e: &Event<3>) {
+        self.events.push(*e);
+    }
 }
 
 fn describe(e: &Event<3>) -> String {
@@ -89,11 +115,30 @@ impl ValveFmu {
         }
     }
 
+    /// The state, mode and counts the variables show (the left limit while events wait for
+    /// Event Mode, otherwise the current ones).
+    fn visible(&self) -> (State<3>, Mode, EventCounts) {
+        match &self.left_limit {
+            Some(l) => (l.y, l.mode, l.counts),
+            None => (self.y, self.mode, self.counts),
+        }
+    }
+
     fn field(&self) -> State<3> {
+        let (y, mode, _) = self.visible();
         let valve = self.valve();
-        match self.mode {
-            Mode::Flight => valve.flight_field(&self.y),
-            Mode::Stick => valve.stick_field(&self.y),
+        match mode {
+            Mode::Flight => valve.flight_field(&y),
+            Mode::Stick => valve.stick_field(&y),
+        }
+    }
+
+    fn indicators(&self) -> [f64; NZ] {
+        let (y, mode, _) = self.visible();
+        let valve = self.valve();
+        match mode {
+            Mode::Flight => [y[LIFT] / self.scale + f64::MIN_POSITIVE, -1.0],
+            Mode::Stick => [1.0, valve.release_indicator(&y)],
         }
     }
 
@@ -127,6 +172,20 @@ impl ValveFmu {
             self.scale = 1.0;
         }
         outcome.messages.push(describe(&e));
+    }
+
+    /// The counts before the events of `events` (all at one instant), from the counts after them.
+    fn counts_before(&self, events: &[Event<3>]) -> EventCounts {
+        let mut c = self.counts;
+        for e in events {
+            match e.kind {
+                EventKind::Impact => c.impacts = c.impacts.saturating_sub(1),
+                EventKind::Bypass => c.bypasses = c.bypasses.saturating_sub(1),
+                EventKind::Settle => c.settles = c.settles.saturating_sub(1),
+                EventKind::Release => c.releases = c.releases.saturating_sub(1),
+            }
+        }
+        c
     }
 
     fn sync_from_sim(&mut self) {
@@ -175,11 +234,13 @@ impl FmiModel for ValveFmu {
             scale: 1.0,
             counts: EventCounts::default(),
             sim: None,
+            left_limit: None,
         }
     }
 
     fn get_real(&self, key: Var) -> Result<f64, ModelError> {
         let p = &self.params;
+        let (y, _, _) = self.visible();
         Ok(match key {
             Var::Kappa => p.kappa,
             Var::Beta => p.beta,
@@ -189,28 +250,31 @@ impl FmiModel for ValveFmu {
             Var::Rtol => self.rtol,
             Var::Atol => self.atol,
             Var::Q => p.q,
-            Var::Lift => self.y[LIFT],
-            Var::Velocity => self.y[VELOCITY],
-            Var::Pressure => self.y[PRESSURE],
+            Var::Lift => y[LIFT],
+            Var::Velocity => y[VELOCITY],
+            Var::Pressure => y[PRESSURE],
             Var::DerLift => self.field()[LIFT],
             Var::DerVelocity => self.field()[VELOCITY],
             Var::DerPressure => self.field()[PRESSURE],
-            Var::ValveFlow => flight::valve_flow(&self.y),
-            Var::Mode | Var::ImpactCount | Var::BypassCount | Var::ReleaseCount => {
+            Var::ValveFlow => flight::valve_flow(&y),
+            Var::ImpactIndicator => self.indicators()[0],
+            Var::ReleaseIndicator => self.indicators()[1],
+            Var::Time | Var::Mode | Var::ImpactCount | Var::BypassCount | Var::ReleaseCount => {
                 return Err(ModelError(format!("{key:?} is not a Real")));
             }
         })
     }
 
     fn get_integer(&self, key: Var) -> Result<i32, ModelError> {
+        let (_, mode, counts) = self.visible();
         Ok(match key {
-            Var::Mode => match self.mode {
+            Var::Mode => match mode {
                 Mode::Flight => 0,
                 Mode::Stick => 1,
             },
-            Var::ImpactCount => saturating_i32(self.counts.impacts),
-            Var::BypassCount => saturating_i32(self.counts.bypasses),
-            Var::ReleaseCount => saturating_i32(self.counts.releases),
+            Var::ImpactCount => saturating_i32(counts.impacts),
+            Var::BypassCount => saturating_i32(counts.bypasses),
+            Var::ReleaseCount => saturating_i32(counts.releases),
             _ => return Err(ModelError(format!("{key:?} is not an Integer"))),
         })
     }
@@ -267,6 +331,7 @@ impl FmiModel for ValveFmu {
         self.mode = events::initial_mode(&valve, &self.y);
         self.scale = 1.0;
         self.counts = EventCounts::default();
+        self.left_limit = None;
         if self.kind == Kind::CoSimulation {
             let sim = Simulator::new(valve, time, self.y, sim_options(self.rtol, self.atol))?;
             self.sim = Some(sim);
@@ -304,20 +369,25 @@ impl FmiModel for ValveFmu {
     /// strictly positive on the seat right after a reset and turns negative exactly when the
     /// lift does (flight; +1 in stick). z1: the release indicator (stick; −1 in flight).
     fn event_indicators(&self, z: &mut [f64]) {
-        let valve = self.valve();
-        match self.mode {
-            Mode::Flight => {
-                z[0] = self.y[LIFT] / self.scale + f64::MIN_POSITIVE;
-                z[1] = -1.0;
-            }
-            Mode::Stick => {
-                z[0] = 1.0;
-                z[1] = valve.release_indicator(&self.y);
-            }
-        }
+        z.copy_from_slice(&self.indicators());
     }
 
     fn event_update(&mut self, time: f64) -> Result<EventOutcome, ModelError> {
+        if self.kind == Kind::CoSimulation {
+            // FMI 3.0 CS event mode: the simulator took the transitions at the early return;
+            // handling the events makes them visible.
+            let Some(left) = self.left_limit.take() else {
+                return Ok(EventOutcome::default());
+            };
+            return Ok(EventOutcome {
+                states_changed: left
+                    .y
+                    .iter()
+                    .zip(self.y.iter())
+                    .any(|(a, b)| a.to_bits() != b.to_bits()),
+                messages: Vec::new(),
+            });
+        }
         let before = self.y;
         let mut outcome = EventOutcome::default();
         let policy = ImpactPolicy::default();
@@ -349,18 +419,103 @@ impl FmiModel for ValveFmu {
         Ok(outcome)
     }
 
-    fn do_step(&mut self, _from: f64, to: f64) -> Result<Vec<String>, ModelError> {
+    fn directional_derivative(
+        &self,
+        unknowns: &[Var],
+        knowns: &[Var],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let (y, mode, _) = self.visible();
+        let field = match mode {
+            Mode::Flight => jacobian::flight_field_jacobian(&self.params, &y),
+            Mode::Stick => jacobian::stick_field_jacobian(&self.params),
+        };
+        let flow = jacobian::valve_flow_gradient(&y);
+        // The column of a known: its index in (lift, velocity, pressure, q).
+        let mut columns = Vec::with_capacity(knowns.len());
+        for k in knowns {
+            columns.push(match k {
+                Var::Lift => 0,
+                Var::Velocity => 1,
+                Var::Pressure => 2,
+                Var::Q => 3,
+                other => {
+                    return Err(ModelError(format!(
+                        "{other:?} is not a known of the Jacobian (the states and q are)"
+                    )));
+                }
+            });
+        }
+        for (slot, u) in out.iter_mut().zip(unknowns) {
+            let row = |c: usize| -> f64 {
+                let of_field = |i: usize| {
+                    if c < 3 {
+                        field.wrt_state[(i, c)]
+                    } else {
+                        field.wrt_q[i]
+                    }
+                };
+                match u {
+                    Var::DerLift => of_field(0),
+                    Var::DerVelocity => of_field(1),
+                    Var::DerPressure => of_field(2),
+                    _ if c < 3 => flow.wrt_state[c],
+                    _ => flow.wrt_q,
+                }
+            };
+            if !matches!(
+                u,
+                Var::DerLift | Var::DerVelocity | Var::DerPressure | Var::ValveFlow
+            ) {
+                return Err(ModelError(format!(
+                    "{u:?} is not an unknown of the Jacobian (the derivatives and valve_flow are)"
+                )));
+            }
+            *slot = columns.iter().zip(seed).map(|(&c, s)| row(c) * s).sum();
+        }
+        Ok(())
+    }
+
+    fn do_step(
+        &mut self,
+        _from: f64,
+        to: f64,
+        stop_at_event: bool,
+    ) -> Result<StepOutcome, ModelError> {
+        // Events not handled in Event Mode before the next step count as handled.
+        self.left_limit = None;
         let params = self.params;
         let Some(sim) = self.sim.as_mut() else {
             return Err(ModelError("the simulator is not initialized".into()));
         };
         // An input set between steps (equal values change nothing: see `set_model`).
         sim.set_model(ReliefValve { params });
-        let mut events: Vec<Event<3>> = Vec::new();
-        let result = sim.advance_to(to, &mut events);
+        let mut seen = StepEvents::default();
+        let result = if stop_at_event {
+            sim.advance_to_event(to, &mut seen)
+        } else {
+            sim.advance_to(to, &mut seen).map(|()| None)
+        };
         self.sync_from_sim();
-        result?;
-        Ok(events.iter().map(describe).collect())
+        let event_time = result?;
+        if let (Some(_), Some(first)) = (event_time, seen.events.first()) {
+            // The left limit: the state reached at the event time, before its transitions (all
+            // of this instant: the step stopped right after them).
+            self.left_limit = Some(LeftLimit {
+                y: first.before,
+                mode: if first.kind == EventKind::Release {
+                    Mode::Stick
+                } else {
+                    Mode::Flight
+                },
+                counts: self.counts_before(&seen.events),
+            });
+        }
+        Ok(StepOutcome {
+            events: seen.events.iter().map(describe).collect(),
+            event_time,
+        })
     }
 }
 

@@ -1,9 +1,11 @@
 //! The FMU's variables: ONE declarative table, the single source of truth for value references,
-//! types, causality, variability, start values and descriptions. `modelDescription.xml` is
-//! generated from it ([`super::model_description`]), the C ABI looks value references up in it,
-//! and the valve binds each row to its physics by [`Var`], never by number.
+//! types, causality, variability, start values and descriptions, for FMI 2.0 and FMI 3.0 alike.
+//! Both `modelDescription.xml` files are generated from it ([`super::model_description`]), the C
+//! ABIs look value references up in it, and the valve binds each row to its physics by [`Var`],
+//! never by number. Value references are unique across all variables (FMI 3.0 requires it;
+//! FMI 2.0 allows it), so one number names one variable in both FMUs.
 
-/// The FMI 2.0 base type of a variable (value references are unique per type).
+/// The base type of a variable: FMI 2.0 `Real`/`Integer`, FMI 3.0 `Float64`/`Int32`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum VarType {
     Real,
@@ -11,10 +13,19 @@ pub enum VarType {
 }
 
 impl VarType {
+    /// The FMI 2.0 element name.
     pub fn name(self) -> &'static str {
         match self {
             VarType::Real => "Real",
             VarType::Integer => "Integer",
+        }
+    }
+
+    /// The FMI 3.0 element name.
+    pub fn fmi3_name(self) -> &'static str {
+        match self {
+            VarType::Real => "Float64",
+            VarType::Integer => "Int32",
         }
     }
 }
@@ -25,6 +36,8 @@ pub enum Causality {
     Input,
     Output,
     Local,
+    /// Time, the independent variable.
+    Independent,
 }
 
 impl Causality {
@@ -34,6 +47,7 @@ impl Causality {
             Causality::Input => "input",
             Causality::Output => "output",
             Causality::Local => "local",
+            Causality::Independent => "independent",
         }
     }
 }
@@ -91,11 +105,17 @@ pub enum Role {
     Derivative(Var),
     /// An output (listed under `ModelStructure/Outputs`).
     Output,
+    /// The independent variable (time).
+    Independent,
+    /// An event indicator (FMI 3.0 `ModelStructure/EventIndicator`), in the order of the
+    /// indicator vector.
+    EventIndicator,
 }
 
 /// Which quantity of the valve a row is: the key the model binds to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Var {
+    Time,
     Kappa,
     Beta,
     Delta,
@@ -115,6 +135,8 @@ pub enum Var {
     ImpactCount,
     BypassCount,
     ReleaseCount,
+    ImpactIndicator,
+    ReleaseIndicator,
 }
 
 /// One row of the table.
@@ -233,6 +255,16 @@ const fn counter(key: Var, name: &'static str, vr: u32, description: &'static st
 /// The table. Order is the order of `ModelVariables` (indices in dependencies are 1-based
 /// positions in it).
 pub const VARIABLES: &[Variable] = &[
+    Variable {
+        key: Var::Time,
+        name: "time",
+        vr: 0,
+        causality: Causality::Independent,
+        initial: Initial::None,
+        role: Role::Independent,
+        description: "simulation time",
+        ..BASE
+    },
     parameter(Var::Kappa, "kappa", 1, 1.25, "viscous damping kappa (>= 0)"),
     parameter(
         Var::Beta,
@@ -344,26 +376,42 @@ pub const VARIABLES: &[Variable] = &[
     },
     Variable {
         description: "0 = flight (off the seat), 1 = stick (resting on the seat)",
-        ..counter(Var::Mode, "mode", 1, "")
+        ..counter(Var::Mode, "mode", 16, "")
     },
     counter(
         Var::ImpactCount,
         "impact_count",
-        2,
+        17,
         "number of ordinary impacts so far",
     ),
     counter(
         Var::BypassCount,
         "bypass_count",
-        3,
+        18,
         "number of chatter bypasses (and settles) so far",
     ),
     counter(
         Var::ReleaseCount,
         "release_count",
-        4,
+        19,
         "number of releases from the seat so far",
     ),
+    Variable {
+        key: Var::ImpactIndicator,
+        name: "impact_indicator",
+        vr: 20,
+        role: Role::EventIndicator,
+        description: "event indicator of impacts: lift over the last outgoing speed, crosses zero at an impact (flight; 1 in stick)",
+        ..BASE
+    },
+    Variable {
+        key: Var::ReleaseIndicator,
+        name: "release_indicator",
+        vr: 21,
+        role: Role::EventIndicator,
+        description: "event indicator of the release: the free acceleration, rises through zero at release (stick; -1 in flight)",
+        ..BASE
+    },
 ];
 
 /// The row of a value reference of a type.
@@ -386,6 +434,16 @@ pub fn index(key: Var) -> Option<usize> {
     VARIABLES.iter().position(|v| v.key == key).map(|i| i + 1)
 }
 
+/// The row of a value reference, whatever its type (value references are unique).
+pub fn by_vr(vr: u32) -> Option<&'static Variable> {
+    VARIABLES.iter().find(|v| v.vr == vr)
+}
+
+/// The event indicators, in the order of the indicator vector.
+pub fn event_indicators() -> impl Iterator<Item = &'static Variable> {
+    VARIABLES.iter().filter(|v| v.role == Role::EventIndicator)
+}
+
 /// The continuous states, in the order of the state vector.
 pub fn states() -> impl Iterator<Item = &'static Variable> {
     VARIABLES.iter().filter(|v| v.role == Role::State)
@@ -396,11 +454,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn value_references_are_unique_per_type_and_keys_unique() {
+    fn value_references_are_unique_across_all_variables_and_keys_unique() {
         for (i, a) in VARIABLES.iter().enumerate() {
             for b in &VARIABLES[i + 1..] {
                 assert!(
-                    !(a.ty == b.ty && a.vr == b.vr),
+                    a.vr != b.vr,
                     "{} and {} share a value reference",
                     a.name,
                     b.name

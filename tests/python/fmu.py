@@ -16,10 +16,10 @@ TARGET = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
 FMU = pathlib.Path(os.environ.get("RELIEF_VALVE_FMU", TARGET / "fmu" / "ReliefValve.fmu"))
 REFERENCE = TARGET / "release" / "valve-reference"
 
-VR = {"kappa": 1, "beta": 2, "delta": 3, "r": 4, "bypass_tolerance": 5, "rtol": 6, "atol": 7, "q": 8,
+VR = {"time": 0, "kappa": 1, "beta": 2, "delta": 3, "r": 4, "bypass_tolerance": 5, "rtol": 6, "atol": 7, "q": 8,
       "lift": 9, "velocity": 10, "pressure": 11, "der(lift)": 12, "der(velocity)": 13,
-      "der(pressure)": 14, "valve_flow": 15}
-VR_INT = {"mode": 1, "impact_count": 2, "bypass_count": 3, "release_count": 4}
+      "der(pressure)": 14, "valve_flow": 15, "impact_indicator": 20, "release_indicator": 21}
+VR_INT = {"mode": 16, "impact_count": 17, "bypass_count": 18, "release_count": 19}
 
 OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
 ME, CS = 0, 1

@@ -16,8 +16,7 @@ if [ ! -x "$VENV/bin/python" ] || ! cmp -s "$REQ" "$VENV/requirements.installed"
 fi
 
 cargo build --release -p fmu-build --bins
-FMU="$("$TARGET/release/fmu-build")"
-echo "FMU: $FMU"
+"$TARGET/release/fmu-build" | sed 's/^/FMU: /'
 
 set +e
 "$VENV/bin/python" -m pytest -p no:cacheprovider "$ROOT/tests/python" "$@"

@@ -72,7 +72,7 @@ for c in (cs, me):
     assert call("fmi2ExitInitializationMode", c) == OK
 r = (C.c_double * 3)(); i = (C.c_int * 1)(); b = (C.c_int * 1)(); s = (C.c_char_p * 1)()
 assert call("fmi2GetReal", cs, (C.c_uint * 1)(VR["pressure"]), 1, r) == OK and r[0] == 10.0
-assert call("fmi2GetInteger", cs, (C.c_uint * 1)(1), 1, i) == OK and i[0] == 0
+assert call("fmi2GetInteger", cs, (C.c_uint * 1)(VR_INT["mode"]), 1, i) == OK and i[0] == 0
 assert call("fmi2GetBoolean", cs, (C.c_uint * 1)(1), 1, b) == ERROR
 assert call("fmi2GetString", cs, (C.c_uint * 1)(1), 1, s) == ERROR
 st = C.c_void_p()
@@ -87,6 +87,8 @@ assert call("fmi2SetFMUstate", cs, st2) == OK
 assert call("fmi2FreeFMUstate", cs, C.byref(st)) == OK and not st.value
 assert call("fmi2FreeFMUstate", cs, C.byref(st2)) == OK
 assert call("fmi2GetDirectionalDerivative", cs, (C.c_uint * 1)(9), 1, (C.c_uint * 1)(8), 1, (C.c_double * 1)(1), r) == ERROR
+assert call("fmi2GetDirectionalDerivative", cs, (C.c_uint * 1)(15), 1, (C.c_uint * 1)(9), 1, (C.c_double * 1)(1), r) == OK
+assert r[0] == 10.0 ** 0.5, "d valve_flow / d lift = sqrt(pressure) at (0, 0, 10)"
 assert call("fmi2SetRealInputDerivatives", cs, (C.c_uint * 1)(8), 1, (C.c_int * 1)(1), r) == ERROR
 assert call("fmi2GetRealOutputDerivatives", cs, (C.c_uint * 1)(15), 1, (C.c_int * 1)(1), r) == ERROR
 assert call("fmi2DoStep", cs, 0.0, 0.5, 1) == OK
@@ -115,7 +117,7 @@ for c in (cs, me):
     assert call("fmi2Reset", c) == OK
     call("fmi2FreeInstance", c)
 assert called == set(SIGNATURES), set(SIGNATURES) - called
-assert any("directional derivatives" in m for m in lib.errors()), lib.errors()
+assert any("not an unknown of the Jacobian" in m for m in lib.errors()), lib.errors()
 print("ALL", len(called))
 ''')
     assert rc == 0, err
