@@ -362,14 +362,18 @@ impl<M: FmiModel> Instance<M> {
         if ok {
             return Ok(());
         }
+        let f = match self.version {
+            Version::Fmi2 => "fmi2",
+            Version::Fmi3 => "fmi3",
+        };
         let why = match (v.causality, v.variability) {
             (Causality::Parameter, Variability::Fixed) => {
-                "a fixed parameter can only be set before ExitInitializationMode"
+                format!("a fixed parameter can only be set before {f}ExitInitializationMode")
             }
-            (Causality::Local, _) if v.initial == Initial::Exact => {
-                "a start value can only be set before ExitInitializationMode (ME: use SetContinuousStates)"
-            }
-            _ => "it is computed by the FMU",
+            (Causality::Local, _) if v.initial == Initial::Exact => format!(
+                "a start value can only be set before {f}ExitInitializationMode (ME: use {f}SetContinuousStates)"
+            ),
+            _ => "it is computed by the FMU".to_string(),
         };
         Err(Fault::refuse(format!(
             "cannot set {} in state {}: {why}",
