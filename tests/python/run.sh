@@ -7,8 +7,7 @@ source "$(dirname "$0")/venv.sh"
 cd "$ROOT"
 
 cargo build --release -p fmu-build --bins
-FMU="$("$TARGET/release/fmu-build")"
-echo "FMU: $FMU"
+"$TARGET/release/fmu-build" | sed 's/^/FMU: /'
 
 set +e
 "$VENV/bin/python" -m pytest -p no:cacheprovider "$ROOT/tests/python" "$@"
