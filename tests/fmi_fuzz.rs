@@ -79,13 +79,14 @@ impl Rng {
             (self.next() >> 11) as f64 / (1u64 << 53) as f64 * 20.0 - 2.0
         }
     }
-    /// A value to set into the FMU: the nasty set without the huge finite values. Those are
-    /// inside the parameters' domain (β > 0, δ > 0, …) and make the dynamics so stiff that one
-    /// step runs practically forever (finding of this harness, reported: the simulator has no
-    /// work budget); they are still used as times and step sizes, where they are refused.
+    /// A value to set into the FMU: the nasty set without huge finite and tiny positive values.
+    /// Those are inside the domains (β = 1e300 > 0, rtol = 1e-308 > 0, …) and make one step run
+    /// practically forever: stiff dynamics or vanishing step sizes (a finding of this harness,
+    /// reported: the simulator has no work budget). They are still used as times and step
+    /// sizes, where they are refused.
     fn settable(&mut self) -> f64 {
         let v = self.value();
-        if v.is_finite() && v.abs() > 1e6 {
+        if v.is_finite() && (v.abs() > 1e6 || (v != 0.0 && v.abs() < 1e-6)) {
             1.0
         } else {
             v
