@@ -29,12 +29,12 @@ impl Drop for Component {
     }
 }
 
-pub fn status(s: Status) -> c_int {
+pub(super) fn status(s: Status) -> c_int {
     s as c_int
 }
 
 /// Runs `body` on the component behind `c` as function `f`, catching panics.
-pub fn run<F: Entry>(
+pub(super) fn run<F: Entry>(
     c: *mut c_void,
     f: F,
     body: impl FnOnce(&mut Instance<Model>, &mut HashSet<usize>) -> Outcome<Status>,
@@ -66,7 +66,7 @@ pub fn run<F: Entry>(
 }
 
 /// A slice from a C array; `n > 0` with a null pointer is refused.
-pub fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Outcome<&'a [T]> {
+pub(super) fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Outcome<&'a [T]> {
     if n == 0 {
         return Ok(&[]);
     }
@@ -79,7 +79,7 @@ pub fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Outcome<&'a [T]> {
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
 }
 
-pub fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Outcome<&'a mut [T]> {
+pub(super) fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Outcome<&'a mut [T]> {
     if n == 0 {
         return Ok(&mut []);
     }
@@ -92,7 +92,7 @@ pub fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Outcome<&'a mut [T]>
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
 }
 
-pub fn out<'a, T>(p: *mut T, what: &str) -> Outcome<&'a mut T> {
+pub(super) fn out<'a, T>(p: *mut T, what: &str) -> Outcome<&'a mut T> {
     if p.is_null() {
         return Err(Fault::refuse(format!("{what} is a null pointer")));
     }
@@ -100,7 +100,7 @@ pub fn out<'a, T>(p: *mut T, what: &str) -> Outcome<&'a mut T> {
     Ok(unsafe { &mut *p })
 }
 
-pub fn string<'a>(p: *const c_char) -> Option<&'a str> {
+pub(super) fn string<'a>(p: *const c_char) -> Option<&'a str> {
     if p.is_null() {
         return None;
     }
@@ -108,11 +108,11 @@ pub fn string<'a>(p: *const c_char) -> Option<&'a str> {
     unsafe { CStr::from_ptr(p) }.to_str().ok()
 }
 
-pub fn unsupported(what: &str) -> Outcome<Status> {
+pub(super) fn unsupported(what: &str) -> Outcome<Status> {
     Err(Fault::refuse(what.to_string()))
 }
 
-pub fn known_state(
+pub(super) fn known_state(
     states: &HashSet<usize>,
     s: *mut c_void,
 ) -> Outcome<&'static mut Snapshot<Model>> {
@@ -128,7 +128,7 @@ pub fn known_state(
     Ok(unsafe { &mut *(s as *mut Snapshot<Model>) })
 }
 
-pub fn hand_out(states: &mut HashSet<usize>, snapshot: Snapshot<Model>) -> *mut c_void {
+pub(super) fn hand_out(states: &mut HashSet<usize>, snapshot: Snapshot<Model>) -> *mut c_void {
     let p = Box::into_raw(Box::new(snapshot)) as *mut c_void;
     states.insert(p as usize);
     p
