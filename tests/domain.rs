@@ -90,3 +90,39 @@ fn bad_targets_are_refused_and_lose_nothing() {
         assert_eq!((sim.time(), *sim.state()), before);
     }
 }
+
+#[test]
+fn absurd_in_domain_parameters_give_an_error_not_a_hang() {
+    use relief_valve::model::ValveParams;
+    // In the domain, but so stiff that an explicit method needs ~1e5 steps per time unit.
+    let p = ValveParams {
+        beta: 1e8,
+        ..ValveParams::default()
+    };
+    let options = SimOptions {
+        max_steps_per_call: 10_000,
+        ..SimOptions::default()
+    };
+    let start = State::<3>::new(0.01, 0.0, 10.0);
+    let mut sim = Simulator::new(ReliefValve::new(p).unwrap(), 0.0, start, options).unwrap();
+    match sim.advance_to(1.0, &mut ()) {
+        Err(SimError::WorkLimit { steps, time }) => {
+            assert_eq!(steps, 10_000);
+            assert!(time < 1.0 && time == sim.time());
+        }
+        other => panic!("expected a work-limit error, got {other:?}"),
+    }
+    // Overflowing parameters are caught as non-finite at the first step, not run forever.
+    let p = ValveParams {
+        beta: 1e300,
+        ..ValveParams::default()
+    };
+    let mut sim = Simulator::new(ReliefValve::new(p).unwrap(), 0.0, start, options).unwrap();
+    assert!(matches!(
+        sim.advance_to(1.0, &mut ()),
+        Err(SimError::Solver(_))
+    ));
+    // Within the same limit, sane parameters complete.
+    let mut sane = Simulator::new(ReliefValve::default(), 0.0, start, options).unwrap();
+    sane.advance_to(1.0, &mut ()).unwrap();
+}

@@ -21,6 +21,9 @@ pub struct SimOptions {
     /// A Poincaré section whose crossings are located and reported to
     /// [`Observer::on_section`]; it does not change the trajectory.
     pub section: Option<Section>,
+    /// The most integrator steps one call may take: parameters that are in the domain but
+    /// absurd (a stiffness of 1e300) get an error instead of a call that never returns.
+    pub max_steps_per_call: u64,
 }
 
 /// The direction in which a section is crossed.
@@ -57,6 +60,7 @@ impl Default for SimOptions {
             impacts: ImpactPolicy::default(),
             max_step: 1.0,
             section: None,
+            max_steps_per_call: 1_000_000,
         }
     }
 }
@@ -85,6 +89,11 @@ pub enum SimError {
     BadTarget { target: f64, time: f64 },
     #[error("sample interval {0} is not a positive finite number")]
     BadInterval(f64),
+    #[error(
+        "gave up at t = {time} after {steps} integrator steps in one call: the parameters make the \
+         system too stiff or too fast for the tolerances (the limit is SimOptions::max_steps_per_call)"
+    )]
+    WorkLimit { time: f64, steps: u64 },
     #[error("maximum step {0} is not a positive finite number")]
     BadMaxStep(f64),
     #[error("section {0:?} is not a finite value of a state component")]
@@ -303,11 +312,19 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
                 return Ok(Some(self.time));
             }
         }
+        let mut steps = 0u64;
         loop {
             if self.pending.is_none() {
                 if self.time >= target {
                     break;
                 }
+                if steps >= self.options.max_steps_per_call {
+                    return Err(SimError::WorkLimit {
+                        time: self.time,
+                        steps,
+                    });
+                }
+                steps += 1;
                 if self.stale {
                     self.restart();
                 }
