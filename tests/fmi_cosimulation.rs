@@ -105,3 +105,42 @@ fn a_panic_free_refusal_of_bad_steps() {
     assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), 0);
     fmi2FreeInstance(c);
 }
+
+/// Parameters inside the domain but absurdly stiff: the step gives up with an error after a
+/// bounded amount of work (SimOptions::max_steps_per_call) instead of never returning, and the
+/// instance still answers.
+#[test]
+fn a_hopelessly_stiff_step_is_an_error_not_a_hang() {
+    use relief_valve::fmi::variables::{Var, vr};
+    let callbacks = CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut::<c_void>(),
+    };
+    let name = CString::new("stiff").unwrap();
+    let g = CString::new(guid()).unwrap();
+    let c = fmi2Instantiate(
+        name.as_ptr(),
+        1,
+        g.as_ptr(),
+        std::ptr::null(),
+        &callbacks,
+        0,
+        0,
+    );
+    assert!(!c.is_null());
+    let set = [vr(Var::Beta).unwrap(), vr(Var::Lift).unwrap()];
+    assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
+    assert_eq!(fmi2EnterInitializationMode(c), 0);
+    assert_eq!(fmi2SetReal(c, set.as_ptr(), 2, [1e9, 0.01].as_ptr()), 0);
+    assert_eq!(fmi2ExitInitializationMode(c), 0);
+    const FMI2_ERROR: i32 = 3;
+    assert_eq!(fmi2DoStep(c, 0.0, 10.0, 1), FMI2_ERROR);
+    let lift = [vr(Var::Lift).unwrap()];
+    let mut y = [f64::NAN];
+    assert_eq!(fmi2GetReal(c, lift.as_ptr(), 1, y.as_mut_ptr()), 0);
+    assert!(y[0].is_finite());
+    fmi2FreeInstance(c);
+}

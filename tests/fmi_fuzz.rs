@@ -80,10 +80,11 @@ impl Rng {
         }
     }
     /// A value to set into the FMU: the nasty set without huge finite and tiny positive values.
-    /// Those are inside the domains (β = 1e300 > 0, rtol = 1e-308 > 0, …) and make one step run
-    /// practically forever: stiff dynamics or vanishing step sizes (a finding of this harness,
-    /// reported: the simulator has no work budget). They are still used as times and step
-    /// sizes, where they are refused.
+    /// Those are inside the domains (β = 1e300 > 0, …) and make the dynamics hopelessly stiff:
+    /// this harness found that a step then ran practically forever. The simulator now gives up
+    /// after `SimOptions::max_steps_per_call` steps with an error (tested in
+    /// `fmi_cosimulation.rs`), but that is a second or so per call, too slow for a fuzzer. They
+    /// are still used as times and step sizes, where they are refused.
     fn settable(&mut self) -> f64 {
         let v = self.value();
         if v.is_finite() && (v.abs() > 1e6 || (v != 0.0 && v.abs() < 1e-6)) {
