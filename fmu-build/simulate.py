@@ -36,7 +36,11 @@ def main() -> None:
         f"mode {'stick' if last['mode'] == 1 else 'flight'}"
     )
     print(f"events: {last['impact_count']} impacts, {last['bypass_count']} bypasses")
-    print(f"range:  lift [0, {np.max(result['lift']):.4g}], pressure [{np.min(result['pressure']):.5g}, {np.max(result['pressure']):.5g}]")
+    lift, pressure = result["lift"], result["pressure"]
+    print(
+        f"range:  lift [{np.min(lift):.4g}, {np.max(lift):.4g}], "
+        f"pressure [{np.min(pressure):.5g}, {np.max(pressure):.5g}]"
+    )
 
 
 if __name__ == "__main__":

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ReliefValve" instantiationToken="{b860d2f4-f26b-fa5f-f67a-1d8dc759b3c9}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ReliefValve" instantiationToken="{001857e1-fd17-7467-e5d6-520023ba4c75}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="ReliefValve" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="ReliefValve" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" canHandleVariableCommunicationStepSize="true" hasEventMode="true" mightReturnEarlyFromDoStep="true"/>
   <LogCategories>
@@ -29,7 +29,7 @@
     <Float64 name="valve_flow" valueReference="15" description="valve flow lift*sqrt(pressure)" causality="output" variability="continuous" initial="calculated" nominal="0.01"/>
     <Int32 name="mode" valueReference="16" description="0 = flight (off the seat), 1 = stick (resting on the seat)" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="impact_count" valueReference="17" description="number of ordinary impacts so far" causality="output" variability="discrete" initial="calculated"/>
-    <Int32 name="bypass_count" valueReference="18" description="number of chatter bypasses (and settles) so far" causality="output" variability="discrete" initial="calculated"/>
+    <Int32 name="bypass_count" valueReference="18" description="number of chatter bypasses so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="release_count" valueReference="19" description="number of releases from the seat so far" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="impact_indicator" valueReference="20" description="event indicator of impacts: lift over the last outgoing speed, crosses zero at an impact (flight; 1 in stick)" causality="local" variability="continuous" initial="calculated"/>
     <Float64 name="release_indicator" valueReference="21" description="event indicator of the release: the free acceleration, rises through zero at release (stick; -1 in flight)" causality="local" variability="continuous" initial="calculated"/>

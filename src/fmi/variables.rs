@@ -5,6 +5,9 @@
 //! never by number. Value references are unique across all variables (FMI 3.0 requires it;
 //! FMI 2.0 allows it), so one number names one variable in both FMUs.
 
+use crate::model::ValveParams;
+use crate::solver::Tolerances;
+
 /// The base type of a variable: FMI 2.0 `Real`/`Integer`, FMI 3.0 `Float64`/`Int32`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum VarType {
@@ -252,6 +255,10 @@ const fn counter(key: Var, name: &'static str, vr: u32, description: &'static st
     }
 }
 
+/// Defaults come from the physics and the solver, where they are written once.
+const P: ValveParams = ValveParams::DEFAULT;
+const T: Tolerances = Tolerances::DEFAULT;
+
 /// The table. Order is the order of `ModelVariables` (indices in dependencies are 1-based
 /// positions in it).
 pub const VARIABLES: &[Variable] = &[
@@ -265,47 +272,53 @@ pub const VARIABLES: &[Variable] = &[
         description: "simulation time",
         ..BASE
     },
-    parameter(Var::Kappa, "kappa", 1, 1.25, "viscous damping kappa (>= 0)"),
+    parameter(
+        Var::Kappa,
+        "kappa",
+        1,
+        P.kappa,
+        "viscous damping kappa (>= 0)",
+    ),
     parameter(
         Var::Beta,
         "beta",
         2,
-        20.0,
+        P.beta,
         "system compliance to spring stiffness ratio beta (> 0)",
     ),
     parameter(
         Var::Delta,
         "delta",
         3,
-        10.0,
+        P.delta,
         "spring precompression when closed delta (> 0)",
     ),
     parameter(
         Var::R,
         "r",
         4,
-        0.8,
+        P.r,
         "coefficient of restitution at the seat r (0 < r < 1)",
     ),
     parameter(
         Var::BypassTolerance,
         "bypass_tolerance",
         5,
-        1e-6,
+        P.bypass_tolerance,
         "tolerance epsilon of the chatter bypass test (> 0)",
     ),
     parameter(
         Var::Rtol,
         "rtol",
         6,
-        1e-10,
+        T.rtol,
         "relative tolerance of the internal solver (Co-Simulation)",
     ),
     parameter(
         Var::Atol,
         "atol",
         7,
-        1e-12,
+        T.atol,
         "absolute tolerance of the internal solver (Co-Simulation)",
     ),
     Variable {
@@ -315,7 +328,7 @@ pub const VARIABLES: &[Variable] = &[
         causality: Causality::Input,
         variability: Variability::Continuous,
         initial: Initial::None,
-        start: Some(0.01),
+        start: Some(P.q),
         description: "pump flow rate q (>= 0)",
         ..BASE
     },
@@ -332,7 +345,7 @@ pub const VARIABLES: &[Variable] = &[
         Var::Pressure,
         "pressure",
         11,
-        10.0,
+        P.delta,
         10.0,
         "system pressure y3 (>= 0); follows delta unless set",
     ),
@@ -388,7 +401,7 @@ pub const VARIABLES: &[Variable] = &[
         Var::BypassCount,
         "bypass_count",
         18,
-        "number of chatter bypasses (and settles) so far",
+        "number of chatter bypasses so far",
     ),
     counter(
         Var::ReleaseCount,

@@ -28,16 +28,21 @@ pub struct ValveParams {
     pub bypass_tolerance: f64,
 }
 
+impl ValveParams {
+    /// The spec's defaults (§1), the single place they are written.
+    pub const DEFAULT: ValveParams = ValveParams {
+        kappa: 1.25,
+        beta: 20.0,
+        delta: 10.0,
+        q: 0.01,
+        r: 0.8,
+        bypass_tolerance: 1e-6,
+    };
+}
+
 impl Default for ValveParams {
     fn default() -> Self {
-        Self {
-            kappa: 1.25,
-            beta: 20.0,
-            delta: 10.0,
-            q: 0.01,
-            r: 0.8,
-            bypass_tolerance: 1e-6,
-        }
+        Self::DEFAULT
     }
 }
 

@@ -83,12 +83,17 @@ pub struct Tolerances {
     pub atol: f64,
 }
 
+impl Tolerances {
+    /// The defaults, rtol 1e-10 and atol 1e-12.
+    pub const DEFAULT: Tolerances = Tolerances {
+        rtol: 1e-10,
+        atol: 1e-12,
+    };
+}
+
 impl Default for Tolerances {
     fn default() -> Self {
-        Tolerances {
-            rtol: 1e-10,
-            atol: 1e-12,
-        }
+        Self::DEFAULT
     }
 }
 
