@@ -2,10 +2,10 @@
 //! balances the pressure, `y3 = y1 + δ`, and the valve passes the pump flow, `q = y1·√y3`.
 //! Its linearisation decides whether a homoclinic orbit to it is of Shilnikov type.
 
-use nalgebra::{Complex, Matrix3};
+use nalgebra::Complex;
 use serde::Serialize;
 
-use crate::model::ValveParams;
+use crate::model::{State, ValveParams, jacobian};
 
 /// The equilibrium, its Jacobian's eigenvalues, and their classification.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -67,26 +67,11 @@ pub fn equilibrium_lift(p: &ValveParams) -> f64 {
     y
 }
 
-/// The Jacobian of the flight field (spec §2) at `(y1, y2, y3)`.
-pub fn flight_jacobian(p: &ValveParams, y1: f64, y3: f64) -> Matrix3<f64> {
-    let s = y3.sqrt();
-    Matrix3::new(
-        0.0,
-        1.0,
-        0.0,
-        -1.0,
-        -p.kappa,
-        1.0,
-        -p.beta * s,
-        0.0,
-        -p.beta * y1 / (2.0 * s),
-    )
-}
-
 pub fn equilibrium(p: &ValveParams) -> Equilibrium {
     let lift = equilibrium_lift(p);
     let pressure = lift + p.delta;
-    let j = flight_jacobian(p, lift, pressure);
+    let at_rest = State::<3>::new(lift, 0.0, pressure);
+    let j = jacobian::flight_field_jacobian(p, &at_rest).wrt_state;
     let mut ev: Vec<Complex<f64>> = j.complex_eigenvalues().iter().copied().collect();
     // Real ones first (smallest |im|), then by decreasing imaginary part.
     ev.sort_by(|a, b| {
