@@ -133,3 +133,99 @@ pub(super) fn hand_out(states: &mut HashSet<usize>, snapshot: Snapshot<Model>) -
     states.insert(p as usize);
     p
 }
+
+// The bodies of the FMU-state functions, the same in FMI 2.0 and FMI 3.0; `api` is the name the
+// importer called (for messages).
+
+/// `GetFMUstate`: a new snapshot, or the given one overwritten.
+pub(super) fn get_state(
+    inst: &mut Instance<Model>,
+    states: &mut HashSet<usize>,
+    slot: *mut *mut c_void,
+) -> Outcome<Status> {
+    let slot = out(slot, "FMU state")?;
+    let snapshot = inst.snapshot();
+    store(states, slot, snapshot)
+}
+
+/// `SetFMUstate`.
+pub(super) fn set_state(
+    inst: &mut Instance<Model>,
+    states: &mut HashSet<usize>,
+    state: *mut c_void,
+) -> Outcome<Status> {
+    let snapshot = known_state(states, state)?;
+    inst.restore(snapshot)
+}
+
+/// `FreeFMUstate`: a null state is nothing to free.
+pub(super) fn free_state(states: &mut HashSet<usize>, slot: *mut *mut c_void) -> Outcome<Status> {
+    let slot = out(slot, "FMU state")?;
+    if slot.is_null() {
+        return Ok(Status::Ok);
+    }
+    known_state(states, *slot)?;
+    states.remove(&(*slot as usize));
+    // SAFETY: the pointer was live and owned by this instance; it is now out of the set.
+    drop(unsafe { Box::from_raw(*slot as *mut Snapshot<Model>) });
+    *slot = std::ptr::null_mut();
+    Ok(Status::Ok)
+}
+
+/// `SerializedFMUstateSize`.
+pub(super) fn serialized_size(
+    inst: &Instance<Model>,
+    states: &HashSet<usize>,
+    state: *mut c_void,
+    size: *mut usize,
+) -> Outcome<Status> {
+    let size = out(size, "size")?;
+    *size = inst.serialize(known_state(states, state)?)?.len();
+    Ok(Status::Ok)
+}
+
+/// `SerializeFMUstate`: `size` must be what the size function said (`size_api`).
+pub(super) fn serialize_state(
+    inst: &Instance<Model>,
+    states: &HashSet<usize>,
+    state: *mut c_void,
+    bytes: *mut u8,
+    size: usize,
+    size_api: &str,
+) -> Outcome<Status> {
+    let blob = inst.serialize(known_state(states, state)?)?;
+    if size != blob.len() {
+        return Err(Fault::refuse(format!(
+            "size {size} differs from {size_api} ({})",
+            blob.len()
+        )));
+    }
+    slice_mut(bytes, size, "serializedState")?.copy_from_slice(&blob);
+    Ok(Status::Ok)
+}
+
+/// `DeSerializeFMUstate`: a checked blob into a new snapshot, or the given one.
+pub(super) fn deserialize_state(
+    inst: &Instance<Model>,
+    states: &mut HashSet<usize>,
+    bytes: *const u8,
+    size: usize,
+    slot: *mut *mut c_void,
+) -> Outcome<Status> {
+    let slot = out(slot, "FMU state")?;
+    let snapshot = inst.deserialize(slice(bytes, size, "serializedState")?)?;
+    store(states, slot, snapshot)
+}
+
+fn store(
+    states: &mut HashSet<usize>,
+    slot: &mut *mut c_void,
+    snapshot: Snapshot<Model>,
+) -> Outcome<Status> {
+    if slot.is_null() {
+        *slot = hand_out(states, snapshot);
+    } else {
+        *known_state(states, *slot)? = snapshot;
+    }
+    Ok(Status::Ok)
+}

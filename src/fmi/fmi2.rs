@@ -10,10 +10,8 @@ use std::collections::HashSet;
 use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::panic::catch_unwind;
 
-use super::abi::{
-    Component, Model, hand_out, known_state, out, run, slice, slice_mut, string, unsupported,
-};
-use super::instance::{Fault, Instance, Snapshot, Status};
+use super::abi::{self, Component, Model, out, run, slice, slice_mut, string, unsupported};
+use super::instance::{Fault, Instance, Status};
 use super::logging::{Callback, Category, Logger, LoggerFn};
 use super::model_interface::{Kind, Version};
 use super::state_machine::Function;
@@ -297,38 +295,21 @@ pub extern "C" fn fmi2SetString(
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     run(c, Function::GetFmuState, |inst, states| {
-        let slot = out(state, "FMUstate")?;
-        let snapshot = inst.snapshot();
-        if slot.is_null() {
-            *slot = hand_out(states, snapshot);
-        } else {
-            *known_state(states, *slot)? = snapshot;
-        }
-        Ok(Status::Ok)
+        abi::get_state(inst, states, state)
     })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
     run(c, Function::SetFmuState, |inst, states| {
-        let snapshot = known_state(states, state)?;
-        inst.restore(snapshot)
+        abi::set_state(inst, states, state)
     })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     run(c, Function::FreeFmuState, |_, states| {
-        let slot = out(state, "FMUstate")?;
-        if slot.is_null() {
-            return Ok(Status::Ok);
-        }
-        known_state(states, *slot)?;
-        states.remove(&(*slot as usize));
-        // SAFETY: the pointer was live and owned by this instance; it is now out of the set.
-        drop(unsafe { Box::from_raw(*slot as *mut Snapshot<Model>) });
-        *slot = std::ptr::null_mut();
-        Ok(Status::Ok)
+        abi::free_state(states, state)
     })
 }
 
@@ -339,9 +320,7 @@ pub extern "C" fn fmi2SerializedFMUstateSize(
     size: *mut usize,
 ) -> Fmi2Status {
     run(c, Function::SerializedFmuStateSize, |inst, states| {
-        let size = out(size, "size")?;
-        *size = inst.serialize(known_state(states, state)?)?.len();
-        Ok(Status::Ok)
+        abi::serialized_size(inst, states, state, size)
     })
 }
 
@@ -353,16 +332,8 @@ pub extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> Fmi2Status {
     run(c, Function::SerializeFmuState, |inst, states| {
-        let blob = inst.serialize(known_state(states, state)?)?;
-        if size != blob.len() {
-            return Err(Fault::refuse(format!(
-                "size {size} differs from fmi2SerializedFMUstateSize ({})",
-                blob.len()
-            )));
-        }
-        let dest = slice_mut(bytes as *mut u8, size, "serializedState")?;
-        dest.copy_from_slice(&blob);
-        Ok(Status::Ok)
+        let api = "fmi2SerializedFMUstateSize";
+        abi::serialize_state(inst, states, state, bytes as *mut u8, size, api)
     })
 }
 
@@ -374,15 +345,7 @@ pub extern "C" fn fmi2DeSerializeFMUstate(
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
     run(c, Function::DeSerializeFmuState, |inst, states| {
-        let slot = out(state, "FMUstate")?;
-        let blob = slice(bytes as *const u8, size, "serializedState")?;
-        let snapshot = inst.deserialize(blob)?;
-        if slot.is_null() {
-            *slot = hand_out(states, snapshot);
-        } else {
-            *known_state(states, *slot)? = snapshot;
-        }
-        Ok(Status::Ok)
+        abi::deserialize_state(inst, states, bytes as *const u8, size, state)
     })
 }
 

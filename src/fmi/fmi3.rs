@@ -16,10 +16,8 @@
 use std::ffi::{c_char, c_int, c_void};
 use std::panic::catch_unwind;
 
-use super::abi::{
-    Component, Model, hand_out, known_state, out, run, slice, slice_mut, string, unsupported,
-};
-use super::instance::{Fault, Instance, Snapshot, Status};
+use super::abi::{self, Component, Model, out, run, slice, slice_mut, string, unsupported};
+use super::instance::{Fault, Instance, Status};
 use super::logging::{Callback, Category, Logger, Logger3Fn};
 use super::model_interface::{FmiModel, Kind, Version};
 use super::state_machine::Function3 as F;
@@ -527,22 +525,14 @@ pub extern "C" fn fmi3GetFMUState(
     fmu_state: *mut Fmi3FmuState,
 ) -> Fmi3Status {
     run(instance, F::GetFmuState, |inst, states| {
-        let slot = out(fmu_state, "FMUState")?;
-        let snapshot = inst.snapshot();
-        if slot.is_null() {
-            *slot = hand_out(states, snapshot);
-        } else {
-            *known_state(states, *slot)? = snapshot;
-        }
-        Ok(Status::Ok)
+        abi::get_state(inst, states, fmu_state)
     })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3SetFMUState(instance: Fmi3Instance, fmu_state: Fmi3FmuState) -> Fmi3Status {
     run(instance, F::SetFmuState, |inst, states| {
-        let snapshot = known_state(states, fmu_state)?;
-        inst.restore(snapshot)
+        abi::set_state(inst, states, fmu_state)
     })
 }
 
@@ -552,16 +542,7 @@ pub extern "C" fn fmi3FreeFMUState(
     fmu_state: *mut Fmi3FmuState,
 ) -> Fmi3Status {
     run(instance, F::FreeFmuState, |_, states| {
-        let slot = out(fmu_state, "FMUState")?;
-        if slot.is_null() {
-            return Ok(Status::Ok);
-        }
-        known_state(states, *slot)?;
-        states.remove(&(*slot as usize));
-        // SAFETY: the pointer was live and owned by this instance; it is now out of the set.
-        drop(unsafe { Box::from_raw(*slot as *mut Snapshot<Model>) });
-        *slot = std::ptr::null_mut();
-        Ok(Status::Ok)
+        abi::free_state(states, fmu_state)
     })
 }
 
@@ -572,9 +553,7 @@ pub extern "C" fn fmi3SerializedFMUStateSize(
     size: *mut usize,
 ) -> Fmi3Status {
     run(instance, F::SerializedFmuStateSize, |inst, states| {
-        let size = out(size, "size")?;
-        *size = inst.serialize(known_state(states, fmu_state)?)?.len();
-        Ok(Status::Ok)
+        abi::serialized_size(inst, states, fmu_state, size)
     })
 }
 
@@ -586,16 +565,8 @@ pub extern "C" fn fmi3SerializeFMUState(
     size: usize,
 ) -> Fmi3Status {
     run(instance, F::SerializeFmuState, |inst, states| {
-        let blob = inst.serialize(known_state(states, fmu_state)?)?;
-        if size != blob.len() {
-            return Err(Fault::refuse(format!(
-                "size {size} differs from fmi3SerializedFMUStateSize ({})",
-                blob.len()
-            )));
-        }
-        let dest = slice_mut(serialized_state, size, "serializedState")?;
-        dest.copy_from_slice(&blob);
-        Ok(Status::Ok)
+        let api = "fmi3SerializedFMUStateSize";
+        abi::serialize_state(inst, states, fmu_state, serialized_state, size, api)
     })
 }
 
@@ -607,15 +578,7 @@ pub extern "C" fn fmi3DeserializeFMUState(
     fmu_state: *mut Fmi3FmuState,
 ) -> Fmi3Status {
     run(instance, F::DeserializeFmuState, |inst, states| {
-        let slot = out(fmu_state, "FMUState")?;
-        let blob = slice(serialized_state, size, "serializedState")?;
-        let snapshot = inst.deserialize(blob)?;
-        if slot.is_null() {
-            *slot = hand_out(states, snapshot);
-        } else {
-            *known_state(states, *slot)? = snapshot;
-        }
-        Ok(Status::Ok)
+        abi::deserialize_state(inst, states, serialized_state, size, fmu_state)
     })
 }
 
