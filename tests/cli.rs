@@ -70,6 +70,29 @@ fn simulate_writes_samples_events_and_a_summary() {
 }
 
 #[test]
+fn a_device_is_written_in_place_not_replaced() {
+    let out = valve(&[
+        "simulate",
+        "--t-end",
+        "0.01",
+        "--dt",
+        "0.001",
+        "--output",
+        "/dev/stdout",
+    ]);
+    assert!(out.status.success(), "{out:?}");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.starts_with("time,lift,velocity,pressure,valve_flow,mode\n"),
+        "{text}"
+    );
+    assert_eq!(text.lines().count(), 12);
+    // The entry itself (a link or a device, never a regular file) must still be there.
+    let dev = std::fs::symlink_metadata("/dev/stdout").unwrap();
+    assert!(!dev.is_file(), "/dev/stdout was replaced by a file");
+}
+
+#[test]
 fn orbit_prints_one_json_object() {
     let out = valve(&["orbit"]);
     assert!(out.status.success(), "{out:?}");
@@ -117,6 +140,18 @@ fn bad_input_exits_2_with_one_line() {
     assert_refused(&valve(&["simulate", "--t-end", "1", "--lift=-1"]), "lift");
     assert_refused(&valve(&["simulate", "--t-end", "NaN"]), "t-end");
     assert_refused(&valve(&["orbit", "--rtol", "NaN"]), "rtol");
+    assert_refused(
+        &valve(&[
+            "simulate",
+            "--t-end",
+            "100",
+            "--dt",
+            "1e-12",
+            "--output",
+            "/dev/null",
+        ]),
+        "samples",
+    );
     let out = valve(&["simulate", "--t-end", "1", "--kappa", "nan"]);
     assert_refused(&out, "kappa");
     assert_eq!(

@@ -146,12 +146,27 @@ pub fn simulator(
 /// run never leaves a partial file that looks finished.
 pub struct OutputFile {
     path: PathBuf,
-    partial: PathBuf,
+    /// The file written until `finish` renames it to `path`; `None` when `path` is not a
+    /// regular file (a device or a pipe such as /dev/stdout), which is written directly.
+    partial: Option<PathBuf>,
     writer: BufWriter<File>,
 }
 
 impl OutputFile {
     pub fn create(path: &Path) -> CliResult<Self> {
+        let cannot = |e: std::io::Error| CliError(format!("cannot write {}: {e}", path.display()));
+        let special = std::fs::metadata(path).is_ok_and(|m| !m.is_file());
+        if special {
+            let file = std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .map_err(cannot)?;
+            return Ok(Self {
+                path: path.to_owned(),
+                partial: None,
+                writer: BufWriter::new(file),
+            });
+        }
         let name = path
             .file_name()
             .ok_or_else(|| CliError(format!("{}: not a file path", path.display())))?;
@@ -160,11 +175,10 @@ impl OutputFile {
             name.to_string_lossy(),
             std::process::id()
         ));
-        let file = File::create(&partial)
-            .map_err(|e| CliError(format!("cannot write {}: {e}", path.display())))?;
+        let file = File::create(&partial).map_err(cannot)?;
         Ok(Self {
             path: path.to_owned(),
-            partial,
+            partial: Some(partial),
             writer: BufWriter::new(file),
         })
     }
@@ -175,18 +189,21 @@ impl OutputFile {
 
     /// Flushes and moves the file into place.
     pub fn finish(mut self) -> CliResult {
-        self.writer
-            .flush()
-            .map_err(|e| CliError(format!("cannot write {}: {e}", self.path.display())))?;
-        std::fs::rename(&self.partial, &self.path)
-            .map_err(|e| CliError(format!("cannot write {}: {e}", self.path.display())))?;
+        let cannot =
+            |e: std::io::Error| CliError(format!("cannot write {}: {e}", self.path.display()));
+        self.writer.flush().map_err(cannot)?;
+        if let Some(partial) = self.partial.take() {
+            std::fs::rename(&partial, &self.path).map_err(cannot)?;
+        }
         Ok(())
     }
 }
 
 impl Drop for OutputFile {
     fn drop(&mut self) {
-        // Removes the partial file when the run failed; after finish() it no longer exists.
-        let _ = std::fs::remove_file(&self.partial);
+        // Removes the partial file when the run failed; after finish() there is none.
+        if let Some(partial) = &self.partial {
+            let _ = std::fs::remove_file(partial);
+        }
     }
 }

@@ -11,6 +11,9 @@ use crate::common::{
     CliError, CliResult, InitialArgs, ModelArgs, OutputFile, SolverArgs, simulator,
 };
 
+/// More samples than this is a mistake (about 10 GB of CSV), not a request.
+const MAX_SAMPLES: f64 = 1e8;
+
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
     /// End time of the run.
@@ -96,6 +99,14 @@ pub fn run(args: &SimulateArgs) -> CliResult {
         return Err(CliError(format!(
             "--dt {} must be a positive finite interval",
             args.dt
+        )));
+    }
+    if args.output.is_some() && args.t_end / args.dt > MAX_SAMPLES {
+        return Err(CliError(format!(
+            "--t-end {} with --dt {} would write {:.0} samples (at most {MAX_SAMPLES:e}); use a larger --dt",
+            args.t_end,
+            args.dt,
+            args.t_end / args.dt
         )));
     }
     let mut sim = simulator(&args.model, &args.solver, &args.initial)?;
