@@ -4,8 +4,8 @@ use clap::Args;
 use relief_valve::analysis::border::find_border;
 use relief_valve::analysis::poincare::THESIS_SECTION;
 
+use crate::common::finite;
 use crate::common::{CliError, CliResult, ModelArgs, SolverArgs};
-use crate::family::finite;
 
 #[derive(Args, Debug)]
 pub struct BorderArgs {

@@ -207,3 +207,19 @@ impl Drop for OutputFile {
         }
     }
 }
+
+/// Writes `text` to `path` through a partial file renamed into place.
+pub fn write_text(path: &Path, text: &str) -> CliResult {
+    let mut out = OutputFile::create(path)?;
+    out.writer().write_all(text.as_bytes())?;
+    out.finish()
+}
+
+/// Refuses a non-finite value with the flag's name.
+pub fn finite(flag: &str, v: f64) -> CliResult<f64> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(CliError(format!("--{flag} {v} must be finite")))
+    }
+}

@@ -1,14 +1,13 @@
 //! `valve family`: the complete-chatter orbits from release over a range of pump flows.
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::Args;
 use relief_valve::analysis::family::{FirstReturn, family, linspace};
 use relief_valve::analysis::plot::{Panel, Series, Style, render_svg};
 use relief_valve::analysis::poincare::THESIS_SECTION;
 
-use crate::common::{CliError, CliResult, ModelArgs, OutputFile, SolverArgs};
+use crate::common::{CliError, CliResult, ModelArgs, SolverArgs, finite, write_text};
 
 #[derive(Args, Debug)]
 pub struct FamilyArgs {
@@ -34,22 +33,6 @@ pub struct FamilyArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub solver: SolverArgs,
-}
-
-/// Writes `text` to `path` through a partial file renamed into place.
-pub fn write_text(path: &Path, text: &str) -> CliResult {
-    let mut out = OutputFile::create(path)?;
-    out.writer().write_all(text.as_bytes())?;
-    out.finish()
-}
-
-/// Refuses a non-finite value with the flag's name.
-pub fn finite(flag: &str, v: f64) -> CliResult<f64> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(CliError(format!("--{flag} {v} must be finite")))
-    }
 }
 
 const HEADER: &str = "q,complete_chatter,period,stick_time,impacts,max_lift,pressure_min,pressure_max,section_time,section_lift,section_velocity";

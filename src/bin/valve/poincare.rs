@@ -7,7 +7,7 @@ use relief_valve::analysis::plot::{Panel, Series, Style, render_svg};
 use relief_valve::analysis::poincare::{ReturnOptions, THESIS_SECTION, poincare, summarize};
 
 use crate::common::{CliError, CliResult, ModelArgs, SolverArgs};
-use crate::family::{finite, write_text};
+use crate::common::{finite, write_text};
 
 #[derive(Args, Debug)]
 pub struct PoincareArgs {
