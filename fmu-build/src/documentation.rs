@@ -29,7 +29,7 @@ pub fn index_html() -> String {
 <html lang="en"><head><meta charset="utf-8"><title>ReliefValve FMU</title>
 <style>body{{font-family:sans-serif;max-width:60em;margin:auto}} td,th{{border:1px solid #ccc;padding:2px 6px}} table{{border-collapse:collapse}}</style>
 </head><body>
-<h1>ReliefValve — a hybrid pressure relief valve (FMI 2.0, ME and CS)</h1>
+<h1>ReliefValve — a hybrid pressure relief valve (FMI 2.0 and FMI 3.0, ME and CS)</h1>
 <p>A spring-loaded plug (lift <i>y1</i>, velocity <i>y2</i>) above a seat, fed by a pump through a
 compliance (pressure <i>y3</i>). Dimensionless model of Hős &amp; Champneys (2012) and Fotsch (2016),
 with the chatter bypass of Nordmark &amp; Piiroinen (2009).</p>
@@ -52,15 +52,25 @@ plug enters stick at once (state (0, 0, y3)), which equals the prediction to the
 <table><tr><th>name</th><th>value reference</th><th>type</th><th>causality</th><th>variability</th><th>start</th><th>description</th></tr>
 {rows}</table>
 <p>The pressure start value follows <code>delta</code> unless it is set (the default start is the
-release state (0, 0, δ)). Parameters are <i>fixed</i>: set them before <code>fmi2ExitInitializationMode</code>.</p>
+release state (0, 0, δ)). Parameters are <i>fixed</i>: set them before leaving initialization mode.
+The same value references serve both FMI versions (they are unique across all variables).</p>
 <h2>How to use it</h2>
 <ul>
 <li><b>Co-Simulation</b>: <code>fmi2DoStep</code> runs the native event-located simulator (DOPRI5,
 tolerances <code>rtol</code>/<code>atol</code>) over the step, with every impact, bypass and release inside it;
 the result does not depend on the communication step. Steps must start at the FMU's time, be
 positive and finite, and not pass a declared stop time. The input <code>q</code> may change between steps.</li>
+<li><b>FMI 3.0 Co-Simulation</b> also declares <code>hasEventMode</code> and
+<code>mightReturnEarlyFromDoStep</code>: an importer that instantiates with <code>eventModeUsed</code> and
+<code>earlyReturnAllowed</code> gets <code>fmi3DoStep</code> back at each impact, bypass and release
+(<code>eventHandlingNeeded</code>, <code>earlyReturn</code>, <code>lastSuccessfulTime</code>) and handles it with
+<code>fmi3EnterEventMode</code> / <code>fmi3UpdateDiscreteStates</code> / <code>fmi3EnterStepMode</code>; otherwise
+events are handled inside the step and the result equals the FMI 2.0 one.</li>
+<li><b>Directional derivatives</b> (both versions): the analytic Jacobian of the derivatives and of
+<code>valve_flow</code> with respect to the states and <code>q</code>, per mode.</li>
 <li><b>Model Exchange</b>: two event indicators: the lift scaled by the last outgoing speed (flight) and
-the release indicator y3 − δ (stick). <code>fmi2NewDiscreteStates</code> applies the impact, the bypass or
+the release indicator y3 − δ (stick). The event update (<code>fmi2NewDiscreteStates</code>,
+<code>fmi3UpdateDiscreteStates</code>) applies the impact, the bypass or
 the release. Declare a tight tolerance (1e-10) for event-heavy runs.</li>
 <li>Default experiment: 0 → {stop}, step {step}. A reference result of it from the native simulator is
 in <code>extra/reference/</code>.</li>
