@@ -6,7 +6,22 @@
 //! - [`solver`]: embedded Runge–Kutta steppers with dense output, knowing nothing of valves;
 //! - [`sim`]: the hybrid event loop (flight, stick, impacts, release, bypass), generic over
 //!   [`sim::HybridModel`];
-//! - [`fmi`]: the FMI 2.0 FMU (C ABI, variable table, model description), over `model` and `sim`.
+//! - [`fmi`]: the FMI 2.0 and 3.0 FMUs (C ABIs, variable table, model descriptions), over `model`
+//!   and `sim`;
+//! - [`analysis`]: orbits, sections, bifurcation diagrams and the 1-D map, over `sim`.
+
+// The library is loaded into other people's processes (the FMU): no path of it may panic on
+// input, so the panicking shortcuts are refused outside tests (the FMI layer denies more).
+#![cfg_attr(
+    not(test),
+    deny(
+        clippy::unwrap_used,
+        clippy::expect_used,
+        clippy::panic,
+        clippy::todo,
+        clippy::unimplemented
+    )
+)]
 
 pub mod analysis;
 pub mod fmi;
