@@ -107,6 +107,52 @@ fn write_unknowns<W: io::Write>(
     Ok(())
 }
 
+/// `LogCategories` and `DefaultExperiment`, the same in both versions.
+fn write_categories_and_experiment<W: io::Write>(w: &mut Writer<W>) -> io::Result<()> {
+    w.create_element("LogCategories").write_inner_content(|w| {
+        for (name, description) in CATEGORIES {
+            w.create_element("Category")
+                .with_attribute(("name", name))
+                .with_attribute(("description", description))
+                .write_empty()?;
+        }
+        Ok(())
+    })?;
+    let (start, stop) = (number(START_TIME), number(STOP_TIME));
+    let (tol, step) = (number(TOLERANCE), number(STEP_SIZE));
+    w.create_element("DefaultExperiment")
+        .with_attribute(("startTime", start.as_str()))
+        .with_attribute(("stopTime", stop.as_str()))
+        .with_attribute(("tolerance", tol.as_str()))
+        .with_attribute(("stepSize", step.as_str()))
+        .write_empty()?;
+    Ok(())
+}
+
+/// The unknowns of the model structure, by role, in table order.
+fn outputs() -> Vec<&'static Variable> {
+    VARIABLES
+        .iter()
+        .filter(|v| v.role == Role::Output)
+        .collect()
+}
+
+fn derivatives() -> Vec<&'static Variable> {
+    VARIABLES
+        .iter()
+        .filter(|v| matches!(v.role, Role::Derivative(_)))
+        .collect()
+}
+
+fn initial_unknowns() -> Vec<&'static Variable> {
+    VARIABLES
+        .iter()
+        .filter(|v| {
+            matches!(v.role, Role::Output | Role::Derivative(_)) && v.initial == Initial::Calculated
+        })
+        .collect()
+}
+
 fn generate(guid: &str) -> io::Result<String> {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
@@ -140,34 +186,14 @@ fn generate(guid: &str) -> io::Result<String> {
                 .with_attributes(common)
                 .with_attribute(("canHandleVariableCommunicationStepSize", "true"))
                 .write_empty()?;
-            w.create_element("LogCategories").write_inner_content(|w| {
-                for (name, description) in CATEGORIES {
-                    w.create_element("Category")
-                        .with_attribute(("name", name))
-                        .with_attribute(("description", description))
-                        .write_empty()?;
-                }
-                Ok(())
-            })?;
-            let (start, stop, tol, step) = (number(START_TIME), number(STOP_TIME), number(TOLERANCE), number(STEP_SIZE));
-            w.create_element("DefaultExperiment")
-                .with_attribute(("startTime", start.as_str()))
-                .with_attribute(("stopTime", stop.as_str()))
-                .with_attribute(("tolerance", tol.as_str()))
-                .with_attribute(("stepSize", step.as_str()))
-                .write_empty()?;
+            write_categories_and_experiment(w)?;
             w.create_element("ModelVariables").write_inner_content(|w| {
                 for v in VARIABLES {
                     write_variable(w, v)?;
                 }
                 Ok(())
             })?;
-            let outputs: Vec<&Variable> = VARIABLES.iter().filter(|v| v.role == Role::Output).collect();
-            let ders: Vec<&Variable> = VARIABLES.iter().filter(|v| matches!(v.role, Role::Derivative(_))).collect();
-            let initial: Vec<&Variable> = VARIABLES
-                .iter()
-                .filter(|v| matches!(v.role, Role::Output | Role::Derivative(_)) && v.initial == Initial::Calculated)
-                .collect();
+            let (outputs, ders, initial) = (outputs(), derivatives(), initial_unknowns());
             w.create_element("ModelStructure").write_inner_content(|w| {
                 write_unknowns(w, "Outputs", &outputs, true)?;
                 write_unknowns(w, "Derivatives", &ders, true)?;
@@ -284,34 +310,14 @@ fn generate3(token: &str) -> io::Result<String> {
                 .with_attribute(("hasEventMode", "true"))
                 .with_attribute(("mightReturnEarlyFromDoStep", "true"))
                 .write_empty()?;
-            w.create_element("LogCategories").write_inner_content(|w| {
-                for (name, description) in CATEGORIES {
-                    w.create_element("Category")
-                        .with_attribute(("name", name))
-                        .with_attribute(("description", description))
-                        .write_empty()?;
-                }
-                Ok(())
-            })?;
-            let (start, stop, tol, step) = (number(START_TIME), number(STOP_TIME), number(TOLERANCE), number(STEP_SIZE));
-            w.create_element("DefaultExperiment")
-                .with_attribute(("startTime", start.as_str()))
-                .with_attribute(("stopTime", stop.as_str()))
-                .with_attribute(("tolerance", tol.as_str()))
-                .with_attribute(("stepSize", step.as_str()))
-                .write_empty()?;
+            write_categories_and_experiment(w)?;
             w.create_element("ModelVariables").write_inner_content(|w| {
                 for v in VARIABLES {
                     write_variable3(w, v)?;
                 }
                 Ok(())
             })?;
-            let outputs: Vec<&Variable> = VARIABLES.iter().filter(|v| v.role == Role::Output).collect();
-            let ders: Vec<&Variable> = VARIABLES.iter().filter(|v| matches!(v.role, Role::Derivative(_))).collect();
-            let initial: Vec<&Variable> = VARIABLES
-                .iter()
-                .filter(|v| matches!(v.role, Role::Output | Role::Derivative(_)) && v.initial == Initial::Calculated)
-                .collect();
+            let (outputs, ders, initial) = (outputs(), derivatives(), initial_unknowns());
             let indicators: Vec<&Variable> = VARIABLES.iter().filter(|v| v.role == Role::EventIndicator).collect();
             w.create_element("ModelStructure").write_inner_content(|w| {
                 write_unknowns3(w, "Output", &outputs, true)?;
