@@ -11,7 +11,7 @@ use crate::model::{
     LIFT, PRESSURE, ReliefValve, State, VELOCITY, ValveParams, flight, jacobian, params,
 };
 use crate::sim::{
-    Event, EventKind, HybridModel, ImpactPolicy, Mode, SimOptions, Simulator, events,
+    Counts, Event, EventKind, HybridModel, ImpactPolicy, Mode, SimOptions, Simulator, events,
 };
 use crate::solver::Tolerances;
 
@@ -25,26 +25,6 @@ pub fn sim_options(rtol: f64, atol: f64) -> SimOptions {
         tolerances: Tolerances { rtol, atol },
         impacts: ImpactPolicy::default(),
         ..SimOptions::default()
-    }
-}
-
-/// Counters of the discrete outputs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub struct EventCounts {
-    pub impacts: u64,
-    pub bypasses: u64,
-    pub settles: u64,
-    pub releases: u64,
-}
-
-impl EventCounts {
-    fn count(&mut self, kind: EventKind) {
-        match kind {
-            EventKind::Impact => self.impacts += 1,
-            EventKind::Bypass => self.bypasses += 1,
-            EventKind::Settle => self.settles += 1,
-            EventKind::Release => self.releases += 1,
-        }
     }
 }
 
@@ -62,7 +42,7 @@ pub struct ValveFmu {
     mode: Mode,
     /// The outgoing speed of the last impact (at most 1): the scale of the impact indicator.
     scale: f64,
-    counts: EventCounts,
+    counts: Counts,
     sim: Option<Simulator<ReliefValve, 3>>,
     /// FMI 3.0 Co-Simulation in event mode, after an early return at events: what the outputs
     /// show until the importer handles the events in Event Mode (the values just before them,
@@ -75,7 +55,7 @@ pub struct ValveFmu {
 struct LeftLimit {
     y: State<3>,
     mode: Mode,
-    counts: EventCounts,
+    counts: Counts,
 }
 
 /// Records the state before the first event of a step.
@@ -117,7 +97,7 @@ impl ValveFmu {
 
     /// The state, mode and counts the variables show (the left limit while events wait for
     /// Event Mode, otherwise the current ones).
-    fn visible(&self) -> (State<3>, Mode, EventCounts) {
+    fn visible(&self) -> (State<3>, Mode, Counts) {
         match &self.left_limit {
             Some(l) => (l.y, l.mode, l.counts),
             None => (self.y, self.mode, self.counts),
@@ -162,7 +142,7 @@ impl ValveFmu {
     /// Takes a transition of `sim::events` (ME event update).
     fn take(&mut self, transition: events::Transition<3>, outcome: &mut EventOutcome) {
         let e = transition.event;
-        self.counts.count(e.kind);
+        *self.counts.of_kind(e.kind) += 1;
         self.mode = transition.mode;
         self.y = e.after;
         if e.kind == EventKind::Impact {
@@ -175,15 +155,11 @@ impl ValveFmu {
     }
 
     /// The counts before the events of `events` (all at one instant), from the counts after them.
-    fn counts_before(&self, events: &[Event<3>]) -> EventCounts {
+    fn counts_before(&self, events: &[Event<3>]) -> Counts {
         let mut c = self.counts;
         for e in events {
-            match e.kind {
-                EventKind::Impact => c.impacts = c.impacts.saturating_sub(1),
-                EventKind::Bypass => c.bypasses = c.bypasses.saturating_sub(1),
-                EventKind::Settle => c.settles = c.settles.saturating_sub(1),
-                EventKind::Release => c.releases = c.releases.saturating_sub(1),
-            }
+            let n = c.of_kind(e.kind);
+            *n = n.saturating_sub(1);
         }
         c
     }
@@ -192,13 +168,7 @@ impl ValveFmu {
         if let Some(sim) = &self.sim {
             self.y = *sim.state();
             self.mode = sim.mode();
-            let c = sim.counts();
-            self.counts = EventCounts {
-                impacts: c.impacts,
-                bypasses: c.bypasses,
-                settles: c.settles,
-                releases: c.releases,
-            };
+            self.counts = sim.counts();
         }
     }
 }
@@ -232,7 +202,7 @@ impl FmiModel for ValveFmu {
             pressure_set: false,
             mode: Mode::Flight,
             scale: 1.0,
-            counts: EventCounts::default(),
+            counts: Counts::default(),
             sim: None,
             left_limit: None,
         }
@@ -330,7 +300,7 @@ impl FmiModel for ValveFmu {
         valve.check_state(&self.y)?;
         self.mode = events::initial_mode(&valve, &self.y);
         self.scale = 1.0;
-        self.counts = EventCounts::default();
+        self.counts = Counts::default();
         self.left_limit = None;
         if self.kind == Kind::CoSimulation {
             let sim = Simulator::new(valve, time, self.y, sim_options(self.rtol, self.atol))?;

@@ -77,6 +77,18 @@ pub struct Counts {
     pub evaluations: u64,
 }
 
+impl Counts {
+    /// The counter of one kind of event.
+    pub fn of_kind(&mut self, kind: events::EventKind) -> &mut u64 {
+        match kind {
+            events::EventKind::Impact => &mut self.impacts,
+            events::EventKind::Bypass => &mut self.bypasses,
+            events::EventKind::Settle => &mut self.settles,
+            events::EventKind::Release => &mut self.releases,
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
     #[error("at t = {time}: {source}")]
@@ -410,12 +422,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         observer: &mut O,
     ) -> Result<(), SimError> {
         let event = transition.event;
-        match event.kind {
-            events::EventKind::Impact => self.counts.impacts += 1,
-            events::EventKind::Bypass => self.counts.bypasses += 1,
-            events::EventKind::Settle => self.counts.settles += 1,
-            events::EventKind::Release => self.counts.releases += 1,
-        }
+        *self.counts.of_kind(event.kind) += 1;
         if transition.mode != self.mode {
             // The last step size says nothing about the new mode's field.
             self.integrator.reset_step_size();
