@@ -35,13 +35,15 @@ pub fn number(x: f64) -> String {
     if plain.len() <= sci.len() { plain } else { sci }
 }
 
+/// Numbers sorted and separated by spaces, as a `dependencies` attribute.
+fn sorted_list<T: Ord + ToString>(mut items: Vec<T>) -> String {
+    items.sort_unstable();
+    items.iter().map(T::to_string).collect::<Vec<_>>().join(" ")
+}
+
+/// FMI 2.0 dependencies: 1-based indices into `ModelVariables`.
 fn dependencies(deps: &[Var]) -> String {
-    let mut idx: Vec<usize> = deps.iter().filter_map(|&k| index(k)).collect();
-    idx.sort_unstable();
-    idx.iter()
-        .map(|i| i.to_string())
-        .collect::<Vec<_>>()
-        .join(" ")
+    sorted_list(deps.iter().filter_map(|&k| index(k)).collect())
 }
 
 fn write_variable<W: io::Write>(w: &mut Writer<W>, v: &Variable) -> io::Result<()> {
@@ -208,13 +210,9 @@ fn generate(guid: &str) -> io::Result<String> {
     Ok(text)
 }
 
+/// FMI 3.0 dependencies: value references.
 fn dependencies3(deps: &[Var]) -> String {
-    let mut vrs: Vec<u32> = deps.iter().filter_map(|&k| vr(k)).collect();
-    vrs.sort_unstable();
-    vrs.iter()
-        .map(|i| i.to_string())
-        .collect::<Vec<_>>()
-        .join(" ")
+    sorted_list(deps.iter().filter_map(|&k| vr(k)).collect())
 }
 
 fn write_variable3<W: io::Write>(w: &mut Writer<W>, v: &Variable) -> io::Result<()> {
