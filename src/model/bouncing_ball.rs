@@ -2,8 +2,9 @@
 //! `y2 → −r·y2`. Its impacts accumulate at `t∞ = t0·(1 + r)/(1 − r)` with `t0 = √(2·h0/g)`, and
 //! the bypass is exact for it, so it checks the event loop against a closed form.
 
+use super::hybrid_model::{HybridModel, SeriesModel};
 use super::{DomainError, State, bypass, impact};
-use crate::sim::HybridModel;
+use crate::solver::series;
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BouncingBall {
@@ -25,11 +26,17 @@ impl BouncingBall {
     pub fn accumulation_time(&self, h0: f64) -> f64 {
         self.first_impact_time(h0) * (1.0 + self.r) / (1.0 - self.r)
     }
+
+    /// Coefficient `k` of the flight field `(y2, −g)` along a solution with coefficient `y_k`
+    /// (at `k = 0` the field itself).
+    fn field_term(&self, y_k: &State<2>, k: usize) -> State<2> {
+        State::<2>::new(y_k[1], series::constant(-self.gravity, k))
+    }
 }
 
 impl HybridModel<2> for BouncingBall {
     fn flight_field(&self, y: &State<2>) -> State<2> {
-        State::<2>::new(y[1], -self.gravity)
+        self.field_term(y, 0)
     }
 
     fn stick_field(&self, _y: &State<2>) -> State<2> {
@@ -71,6 +78,30 @@ impl HybridModel<2> for BouncingBall {
                 value: y[0],
                 domain: "height >= 0, finite",
             })
+        }
+    }
+
+    fn series(&self) -> Option<&dyn SeriesModel<2>> {
+        Some(self)
+    }
+}
+
+impl SeriesModel<2> for BouncingBall {
+    fn flight_series(&self, c: &mut [State<2>]) {
+        for k in 0..c.len().saturating_sub(1) {
+            c[k + 1] = self.field_term(&c[k], k) / (k + 1) as f64;
+        }
+    }
+
+    fn stick_series(&self, c: &mut [State<2>]) {
+        for ck in c.iter_mut().skip(1) {
+            *ck = State::<2>::zeros();
+        }
+    }
+
+    fn release_indicator_series(&self, c: &[State<2>], out: &mut [f64]) {
+        for (k, o) in out.iter_mut().take(c.len()).enumerate() {
+            *o = series::constant(-self.gravity, k);
         }
     }
 }

@@ -7,6 +7,7 @@
 //! ```
 
 use super::{State, ValveParams};
+use crate::solver::series::{self, MAX_TERMS};
 
 /// The valve flow `y1·√y3`.
 ///
@@ -16,19 +17,60 @@ pub fn valve_flow(y: &State<3>) -> f64 {
     y[0] * y[2].max(0.0).sqrt()
 }
 
+// Each right-hand side below is written once, as its Taylor coefficient of order `k` along a
+// solution whose state has coefficient `y_k` there (the constants count at order 0 only): at
+// `k = 0` it is the field itself, and `flight_series` expands it order by order.
+
+/// Coefficient `k` of the acceleration `a = −κ·y2 − (y1 + δ) + y3`.
+pub fn acceleration_term(p: &ValveParams, y_k: &State<3>, k: usize) -> f64 {
+    -p.kappa * y_k[1] - (y_k[0] + series::constant(p.delta, k)) + y_k[2]
+}
+
+/// Coefficient `k` of the pressure rate `β·(q − flow)`, given coefficient `k` of the flow.
+pub fn pressure_rate_term(p: &ValveParams, flow_k: f64, k: usize) -> f64 {
+    p.beta * (series::constant(p.q, k) - flow_k)
+}
+
+/// Coefficient `k` of the flight field `(y2, a, β·(q − flow))`.
+fn field_term(p: &ValveParams, y_k: &State<3>, flow_k: f64, k: usize) -> State<3> {
+    State::<3>::new(
+        y_k[1],
+        acceleration_term(p, y_k, k),
+        pressure_rate_term(p, flow_k, k),
+    )
+}
+
 /// The plug acceleration `a(y) = −κ·y2 − (y1 + δ) + y3` (the second time derivative of the lift).
 pub fn acceleration(p: &ValveParams, y: &State<3>) -> f64 {
-    -p.kappa * y[1] - (y[0] + p.delta) + y[2]
+    acceleration_term(p, y, 0)
 }
 
 /// The pressure rate `β·(q − y1·√y3)`.
 pub fn pressure_rate(p: &ValveParams, y: &State<3>) -> f64 {
-    p.beta * (p.q - valve_flow(y))
+    pressure_rate_term(p, valve_flow(y), 0)
 }
 
 /// The flight vector field `f(y)`.
 pub fn flight_field(p: &ValveParams, y: &State<3>) -> State<3> {
-    State::<3>::new(y[1], acceleration(p, y), pressure_rate(p, y))
+    field_term(p, y, valve_flow(y), 0)
+}
+
+/// The Taylor coefficients of the flight solution through `c[0]`: fills `c[1..]` (at most
+/// `MAX_TERMS` entries) by `c[k+1] = f[k] / (k + 1)`, the flow's coefficients from the
+/// product and square-root recurrences. A pressure at or below zero gives non-finite
+/// coefficients (the root has no expansion there), which the integrator refuses.
+pub fn flight_series(p: &ValveParams, c: &mut [State<3>]) {
+    let n = c.len().min(MAX_TERMS);
+    let mut lift = [0.0; MAX_TERMS];
+    let mut pressure = [0.0; MAX_TERMS];
+    let mut root = [0.0; MAX_TERMS];
+    for k in 0..n.saturating_sub(1) {
+        lift[k] = c[k][0];
+        pressure[k] = c[k][2];
+        root[k] = series::sqrt(&root, &pressure, k);
+        let flow_k = series::product(&lift, &root, k);
+        c[k + 1] = field_term(p, &c[k], flow_k, k) / (k + 1) as f64;
+    }
 }
 
 #[cfg(test)]
@@ -49,6 +91,22 @@ mod tests {
         assert_eq!(f[0], -0.5);
         assert_eq!(f[1], -2.0 * -0.5 - (0.25 + 5.0) + 4.0);
         assert_eq!(f[2], 3.0 * (0.5 - 0.25 * 2.0));
+    }
+
+    /// The series against the field's own derivatives along the solution: `c[1] = f(y)` and
+    /// `2·c[2] = J(y)·f(y)`, the latter by central differences of the field.
+    #[test]
+    fn series_starts_with_the_field_and_its_derivative() {
+        let p = ValveParams::default();
+        let y = State::<3>::new(0.03, -0.2, 10.1);
+        let mut c = [State::<3>::zeros(); 6];
+        c[0] = y;
+        flight_series(&p, &mut c);
+        let f = flight_field(&p, &y);
+        assert!((c[1] - f).amax() < 1e-15);
+        let h = 1e-6;
+        let jf = (flight_field(&p, &(y + f * h)) - flight_field(&p, &(y - f * h))) / (2.0 * h);
+        assert!((c[2] * 2.0 - jf).amax() < 1e-7, "{} vs {}", c[2] * 2.0, jf);
     }
 
     #[test]

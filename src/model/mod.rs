@@ -6,6 +6,7 @@
 pub mod bouncing_ball;
 pub mod bypass;
 pub mod flight;
+pub mod hybrid_model;
 pub mod impact;
 pub mod jacobian;
 pub mod params;
@@ -13,6 +14,7 @@ pub mod stick;
 pub mod valve;
 
 pub use bouncing_ball::BouncingBall;
+pub use hybrid_model::{HybridModel, SeriesModel};
 pub use params::{DomainError, ValveParams};
 pub use valve::ReliefValve;
 

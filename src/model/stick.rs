@@ -21,6 +21,26 @@ pub fn release_indicator(p: &ValveParams, y: &State<3>) -> f64 {
     flight::acceleration(p, &stick_state(y))
 }
 
+/// The Taylor coefficients of the stick solution through `c[0]`: the field is constant, so
+/// `c[1]` is the field and every higher coefficient zero.
+pub fn stick_series(p: &ValveParams, c: &mut [State<3>]) {
+    for (k, ck) in c.iter_mut().enumerate().skip(1) {
+        *ck = if k == 1 {
+            stick_field(p)
+        } else {
+            State::<3>::zeros()
+        };
+    }
+}
+
+/// The Taylor coefficients of the release indicator along a solution with coefficients `c`
+/// (the indicator is affine in the state, so it applies coefficient by coefficient).
+pub fn release_indicator_series(p: &ValveParams, c: &[State<3>], out: &mut [f64]) {
+    for (k, (ck, o)) in c.iter().zip(out.iter_mut()).enumerate() {
+        *o = flight::acceleration_term(p, &stick_state(ck), k);
+    }
+}
+
 /// The state at release, `(0, 0, δ)`: the pressure is exactly δ when the indicator crosses zero.
 pub fn release_state(p: &ValveParams) -> State<3> {
     State::<3>::new(0.0, 0.0, p.delta)

@@ -1,8 +1,8 @@
 //! The relief valve as a hybrid model: binds the equations of `flight`, `stick`, `impact` and
 //! `bypass` to one parameter set.
 
+use super::hybrid_model::{HybridModel, SeriesModel};
 use super::{State, ValveParams, bypass, flight, impact, params, stick};
-use crate::sim::HybridModel;
 
 /// The relief valve with its parameters (the pump flow `q` included).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
@@ -56,5 +56,23 @@ impl HybridModel<3> for ReliefValve {
 
     fn check_state(&self, y: &State<3>) -> Result<(), params::DomainError> {
         params::validate_state(&[y[0], y[1], y[2]])
+    }
+
+    fn series(&self) -> Option<&dyn SeriesModel<3>> {
+        Some(self)
+    }
+}
+
+impl SeriesModel<3> for ReliefValve {
+    fn flight_series(&self, c: &mut [State<3>]) {
+        flight::flight_series(&self.params, c);
+    }
+
+    fn stick_series(&self, c: &mut [State<3>]) {
+        stick::stick_series(&self.params, c);
+    }
+
+    fn release_indicator_series(&self, c: &[State<3>], out: &mut [f64]) {
+        stick::release_indicator_series(&self.params, c, out);
     }
 }

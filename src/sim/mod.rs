@@ -7,5 +7,5 @@ pub mod hybrid_model;
 pub mod simulator;
 
 pub use events::{ChatterEnd, Event, EventKind, ImpactPolicy, Mode};
-pub use hybrid_model::HybridModel;
+pub use hybrid_model::{HybridModel, SeriesModel};
 pub use simulator::{Counts, Crossing, Observer, Section, SimError, SimOptions, Simulator};

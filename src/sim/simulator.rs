@@ -7,11 +7,14 @@ use super::HybridModel;
 use super::events::{self, Event, ImpactPolicy, Mode, Transition};
 use crate::model::{DomainError, LIFT, State, VELOCITY};
 use crate::solver::root::{self, Root, RootError, RootOptions};
-use crate::solver::{Integrator, Method, OdeSystem, SolverError, Tolerances};
+use crate::solver::series::MAX_TERMS;
+use crate::solver::{Integrator, Method, OdeSystem, SolverError, Tolerances, poly};
 
 /// Numerical and event options of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SimOptions {
+    /// The integration method. [`Method::Taylor`] on a model without
+    /// [`HybridModel::series`] runs [`Method::Dop853`] instead.
     pub method: Method,
     pub tolerances: Tolerances,
     pub impacts: ImpactPolicy,
@@ -140,6 +143,17 @@ impl<M: HybridModel<N>, const N: usize> OdeSystem<N> for ModeField<'_, M> {
             Mode::Stick => self.model.stick_field(y),
         }
     }
+
+    fn series(&self, _t: f64, c: &mut [State<N>]) -> bool {
+        let Some(series) = self.model.series() else {
+            return false;
+        };
+        match self.mode {
+            Mode::Flight => series.flight_series(c),
+            Mode::Stick => series.stick_series(c),
+        }
+        true
+    }
 }
 
 /// Output times `origin + k·dt` (computed by multiplication, so they do not drift).
@@ -205,8 +219,12 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             return Err(SimError::BadTarget { target: time, time });
         }
         let mode = events::initial_mode(&model, &state);
+        let method = match options.method {
+            Method::Taylor if model.series().is_none() => Method::Dop853,
+            method => method,
+        };
         Ok(Self {
-            integrator: Integrator::new(options.method, options.tolerances),
+            integrator: Integrator::new(method, options.tolerances),
             model,
             options,
             mode,
@@ -476,6 +494,9 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
 
     /// The first impact in the last step, if any: the lift crossing zero downwards.
     fn locate_impact(&mut self) -> Option<f64> {
+        if self.integrator.polynomial().is_some() {
+            return self.locate_impact_on_polynomial();
+        }
         let (t0, t1) = (self.integrator.t_prev(), self.integrator.t());
         let (y0, y1) = (*self.integrator.y_prev(), *self.integrator.y());
         let trough = y0[VELOCITY] < 0.0 && y1[VELOCITY] > 0.0;
@@ -511,6 +532,43 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         if !(lift(a) > 0.0 && lift(b) <= 0.0) {
             return None;
         }
+        self.refine_impact(lift, a, b)
+    }
+
+    /// The first impact on a Taylor step: isolated among all the lift's roots in the step.
+    fn locate_impact_on_polynomial(&self) -> Option<f64> {
+        let integ = &self.integrator;
+        let c = integ.polynomial()?;
+        let mut lift = [0.0; MAX_TERMS];
+        for (l, ck) in lift.iter_mut().zip(c) {
+            *l = ck[LIFT];
+        }
+        let t0 = integ.t_prev();
+        let (lo, hi) = poly::first_fall(&lift[..c.len()], 0.0, integ.t() - t0)?;
+        if hi == lo {
+            // Moving into the seat from the start: the impact is now.
+            return Some(t0 + lo);
+        }
+        // A step from the seat starts at a root, divided out by the isolation: the lift counts
+        // as positive there (it is just after).
+        let lift = |t: f64| {
+            let l = integ.dense_component(LIFT, t);
+            if t == t0 && l == 0.0 { 1.0 } else { l }
+        };
+        // Rounding may leave an end of the isolated bracket on the wrong side: widen it to the
+        // step's ends then, which bracket the same (first) root.
+        let (a, b) = (t0 + lo, (t0 + hi).min(integ.t()));
+        let a = if lift(a) > 0.0 { a } else { t0 };
+        let b = if lift(b) <= 0.0 { b } else { integ.t() };
+        if !(lift(a) > 0.0 && lift(b) <= 0.0) {
+            return None;
+        }
+        self.refine_impact(lift, a, b)
+    }
+
+    /// The impact in `[a, b]`, given the lift positive at `a` and not at `b`.
+    fn refine_impact(&self, lift: impl Fn(f64) -> f64, a: f64, b: f64) -> Option<f64> {
+        let velocity = |t: f64| self.integrator.dense_component(VELOCITY, t);
         // Newton on the dense output, the lift's rate being the velocity, narrows the bracket
         // in two or three evaluations; the bracketing search then closes it to adjacent doubles.
         let (mut lo, mut hi) = (a, b);
@@ -532,13 +590,29 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
 
     /// The release in the last step, if any: the release indicator rising through zero.
     fn locate_release(&mut self) -> Option<f64> {
-        if self.model.release_indicator(self.integrator.y()) <= 0.0 {
-            return None;
-        }
-        self.ensure_dense();
+        let (a, b) = match (self.integrator.polynomial(), self.model.series()) {
+            (Some(c), Some(series)) => {
+                // Isolated on the indicator's own polynomial, as a fall of its negative.
+                let mut g = [0.0; MAX_TERMS];
+                series.release_indicator_series(c, &mut g);
+                for v in g.iter_mut() {
+                    *v = -*v;
+                }
+                let integ = &self.integrator;
+                let (lo, hi) = poly::first_fall(&g[..c.len()], 0.0, integ.t() - integ.t_prev())?;
+                (integ.t_prev() + lo, (integ.t_prev() + hi).min(integ.t()))
+            }
+            _ => {
+                if self.model.release_indicator(self.integrator.y()) <= 0.0 {
+                    return None;
+                }
+                self.ensure_dense();
+                (self.integrator.t_prev(), self.integrator.t())
+            }
+        };
         let (model, integ) = (&self.model, &self.integrator);
         let indicator = |t: f64| model.release_indicator(&integ.dense(t));
-        crossing(indicator, integ.t_prev(), integ.t()).map(|r| r.after)
+        crossing(indicator, a, b).map(|r| r.after)
     }
 
     /// Reports samples and section crossings in `(time, upto]`, a piece of the current step.
@@ -557,6 +631,9 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
     }
 
     fn detect_section<O: Observer<N>>(&mut self, section: &Section, upto: f64, observer: &mut O) {
+        if self.integrator.polynomial().is_some() {
+            return self.detect_sections_on_polynomial(section, upto, observer);
+        }
         let start = section.distance(&self.state);
         if upto <= self.time || start.is_nan() || start <= 0.0 {
             return;
@@ -569,6 +646,61 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         let integ = &self.integrator;
         if let Some(found) = crossing(|t| section.distance(&integ.dense(t)), self.time, upto) {
             observer.on_section(found.after, &integ.dense(found.after), self.mode);
+        }
+    }
+
+    /// Every crossing of the section in `(time, upto]` of a Taylor step, in order, each
+    /// isolated among the roots of the section's distance along the polynomial.
+    fn detect_sections_on_polynomial<O: Observer<N>>(
+        &self,
+        section: &Section,
+        upto: f64,
+        observer: &mut O,
+    ) {
+        let integ = &self.integrator;
+        let Some(c) = integ.polynomial() else { return };
+        // The distance's coefficients, and those of its negative (to find where it is positive
+        // again after a crossing).
+        let sign = match section.direction {
+            Crossing::Falling => 1.0,
+            Crossing::Rising => -1.0,
+        };
+        let mut fall = [0.0; MAX_TERMS];
+        for (g, ck) in fall.iter_mut().zip(c) {
+            *g = sign * ck[section.component];
+        }
+        fall[0] -= sign * section.value;
+        let mut rise = fall;
+        for v in rise.iter_mut() {
+            *v = -*v;
+        }
+        let n = c.len();
+        let t0 = integ.t_prev();
+        let distance = |t: f64| section.distance(&integ.dense(t));
+        let mut from = self.time;
+        if !(distance(from) > 0.0) {
+            return;
+        }
+        while from < upto {
+            let Some((lo, hi)) = poly::first_fall(&fall[..n], from - t0, upto - t0) else {
+                return;
+            };
+            let (a, b) = ((t0 + lo).max(from), (t0 + hi).min(upto));
+            let Some(found) = crossing(distance, a, b) else {
+                return;
+            };
+            observer.on_section(found.after, &integ.dense(found.after), self.mode);
+            // Past the crossing: go on from where the distance is positive again.
+            let Some((lo, hi)) = poly::first_fall(&rise[..n], found.after - t0, upto - t0) else {
+                return;
+            };
+            let Some(back) = crossing(distance, t0 + lo, (t0 + hi).min(upto)) else {
+                return;
+            };
+            if !(back.after > from && distance(back.after) > 0.0) {
+                return;
+            }
+            from = back.after;
         }
     }
 

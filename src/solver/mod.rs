@@ -1,9 +1,13 @@
-//! Embedded Runge–Kutta steppers with dense output.
+//! One-step integrators with dense output.
 //!
-//! Two explicit methods of Hairer & Wanner ("Solving ODEs I", codes `dopri5.f` and `dop853.f`):
+//! Two explicit Runge–Kutta methods of Hairer & Wanner ("Solving ODEs I", codes `dopri5.f` and
+//! `dop853.f`) and a Taylor-series method:
 //! - [`Method::Dopri5`]: Dormand–Prince 5(4), FSAL, 4th-order continuous extension (free);
 //! - [`Method::Dop853`]: Dormand–Prince 8(5,3), 7th-order dense output (3 extra evaluations,
-//!   computed only when [`Integrator::prepare_dense`] is called).
+//!   computed only when [`Integrator::prepare_dense`] is called);
+//! - [`Method::Taylor`]: Taylor series of variable order and step (Jorba–Zou), for a system that
+//!   supplies its coefficient recurrences ([`OdeSystem::series`]); its dense output is the
+//!   polynomial ([`Integrator::polynomial`]), on which [`poly::first_fall`] isolates roots.
 //!
 //! The module knows nothing about valves. The caller drives it one accepted step at a time
 //! ([`Integrator::step`]), locates events on the dense output (with [`root::find_root`]),
@@ -11,8 +15,11 @@
 
 mod dop853;
 mod dopri5;
+pub mod poly;
 pub mod root;
+pub mod series;
 mod snapshot;
+mod taylor;
 
 use std::fmt;
 use std::str::FromStr;
@@ -24,9 +31,16 @@ pub type State<const N: usize> = nalgebra::SVector<f64, N>;
 pub trait OdeSystem<const N: usize> {
     /// y' = f(t, y)
     fn rhs(&self, t: f64, y: &State<N>) -> State<N>;
+
+    /// The Taylor coefficients of the solution through `(t, c[0])`: fills `c[1..]` (at most
+    /// [`series::MAX_TERMS`] entries), using the recurrences of [`series`]. Returns false if the
+    /// system does not supply them (the default); [`Method::Taylor`] needs them.
+    fn series(&self, _t: f64, _c: &mut [State<N>]) -> bool {
+        false
+    }
 }
 
-/// Which embedded Runge–Kutta pair to use.
+/// Which integration method to use.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Method {
     /// Dormand–Prince 5(4) with 4th-order dense output.
@@ -34,6 +48,13 @@ pub enum Method {
     Dopri5,
     /// Dormand–Prince 8(5,3) with 7th-order dense output.
     Dop853,
+    /// Taylor series of variable order and step size; needs [`OdeSystem::series`].
+    Taylor,
+}
+
+impl Method {
+    /// Every method, in the order `valve bench` reports them.
+    pub const ALL: [Method; 3] = [Method::Dopri5, Method::Dop853, Method::Taylor];
 }
 
 impl Method {
@@ -42,14 +63,17 @@ impl Method {
         match self {
             Method::Dopri5 => "dopri5",
             Method::Dop853 => "dop853",
+            Method::Taylor => "taylor",
         }
     }
 
-    /// Order of the propagated solution (used by the step-size control and `hinit`).
+    /// Order of the propagated solution (used by the step-size control and `hinit`); for the
+    /// Taylor method, which chooses its order per step, 0.
     pub fn order(self) -> u32 {
         match self {
             Method::Dopri5 => 5,
             Method::Dop853 => 8,
+            Method::Taylor => 0,
         }
     }
 }
@@ -62,16 +86,14 @@ impl fmt::Display for Method {
 
 impl FromStr for Method {
     type Err = SolverError;
-    /// Accepts "dopri5" and "dop853" (ASCII case-insensitive, surrounding blanks ignored).
+    /// Accepts "dopri5", "dop853" and "taylor" (ASCII case-insensitive, surrounding blanks
+    /// ignored).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let s = s.trim();
-        if s.eq_ignore_ascii_case("dopri5") {
-            Ok(Method::Dopri5)
-        } else if s.eq_ignore_ascii_case("dop853") {
-            Ok(Method::Dop853)
-        } else {
-            Err(SolverError::UnknownMethod(s.to_string()))
-        }
+        Method::ALL
+            .into_iter()
+            .find(|m| s.eq_ignore_ascii_case(m.name()))
+            .ok_or_else(|| SolverError::UnknownMethod(s.to_string()))
     }
 }
 
@@ -149,8 +171,11 @@ pub enum SolverError {
     /// `step` was called with `t_max` not after the current time (or NaN).
     #[error("t_max = {t_max:e} is not after t = {t:e}")]
     InvalidTarget { t: f64, t_max: f64 },
-    #[error("unknown method {0:?} (expected \"dopri5\" or \"dop853\")")]
+    #[error("unknown method {0:?} (expected \"dopri5\", \"dop853\" or \"taylor\")")]
     UnknownMethod(String),
+    /// [`Method::Taylor`] on a system without [`OdeSystem::series`].
+    #[error("the Taylor method needs the system's series recurrences, which it does not supply")]
+    NoSeries,
 }
 
 // Hairer's step-size control constants.
@@ -191,7 +216,7 @@ struct Control {
 impl Control {
     fn of(method: Method) -> Control {
         match method {
-            Method::Dopri5 => Control {
+            Method::Dopri5 | Method::Taylor => Control {
                 expo1: 0.2 - 0.04 * 0.75,
                 beta: 0.04,
                 facc1: 1.0 / 0.2,
@@ -322,6 +347,9 @@ pub struct Integrator<const N: usize> {
     dense_ready: bool,
     /// Dense-output coefficients of the last accepted step (valid when `dense_ready`).
     cont: [State<N>; N_CONT],
+    /// Taylor method: the coefficients of the last accepted step, of order `order`.
+    series: taylor::Coefficients<N>,
+    order: usize,
     stats: SolverStats,
 }
 
@@ -348,6 +376,8 @@ impl<const N: usize> Integrator<N> {
             k: [State::<N>::zeros(); N_STAGES],
             dense_ready: false,
             cont: [State::<N>::zeros(); N_CONT],
+            series: [State::<N>::zeros(); series::MAX_TERMS],
+            order: 0,
             stats: SolverStats::default(),
         }
     }
@@ -390,7 +420,8 @@ impl<const N: usize> Integrator<N> {
         self.forget_step();
         // The step history ends at a discontinuity: restart Lund stabilisation as Hairer does.
         self.facold = FACOLD_MIN;
-        if self.h_next.is_none() {
+        // The Taylor method chooses each step from its coefficients: no initial guess.
+        if self.h_next.is_none() && self.method != Method::Taylor {
             self.h_next = Some(self.hinit(sys));
         }
     }
@@ -402,7 +433,8 @@ impl<const N: usize> Integrator<N> {
 
     /// Caps the step-size proposal at `h_max`, for a caller that knows the next discontinuity
     /// is near (the end of a short flight). A smaller proposal, or a cap that is not a positive
-    /// finite number, is left as it is.
+    /// finite number, is left as it is. (The Taylor method has no proposal: the cap applies to
+    /// its next step only.)
     pub fn limit_next_step(&mut self, h_max: f64) {
         if h_max.is_finite() && h_max > 0.0 {
             self.h_next = Some(self.h_next.map_or(h_max, |h| h.min(h_max)));
@@ -462,6 +494,9 @@ impl<const N: usize> Integrator<N> {
         // Also rejects a NaN t_max.
         if t_max.is_nan() || t_max <= self.t {
             return Err(SolverError::InvalidTarget { t: self.t, t_max });
+        }
+        if self.method == Method::Taylor {
+            return self.taylor_step(sys, None, t_max);
         }
         if !self.dy_valid {
             self.dy = sys.rhs(self.t, &self.y);
@@ -541,6 +576,9 @@ impl<const N: usize> Integrator<N> {
         if !self.started {
             return Err(SolverError::NotStarted);
         }
+        if self.method == Method::Taylor {
+            return self.taylor_step(sys, Some(h), self.t + h);
+        }
         if !self.dy_valid {
             self.dy = sys.rhs(self.t, &self.y);
             self.stats.evaluations += 1;
@@ -571,6 +609,8 @@ impl<const N: usize> Integrator<N> {
             return;
         }
         match self.method {
+            // The polynomial is the dense output: ready when the step is.
+            Method::Taylor => {}
             Method::Dopri5 => {
                 dopri5::dense_coefficients(
                     &self.y_prev,
@@ -639,6 +679,12 @@ impl<const N: usize> Integrator<N> {
         self.dy_valid = false;
     }
 
+    /// The Taylor polynomial of the last accepted step (`Method::Taylor` only, and not right
+    /// after a restart): its coefficients, which read `y(t_prev + τ) = Σ c[k]·τ^k`.
+    pub fn polynomial(&self) -> Option<&[State<N>]> {
+        (self.method == Method::Taylor && self.h_step != 0.0).then(|| &self.series[..=self.order])
+    }
+
     /// Forget the last step (dense output collapses to the current point).
     fn forget_step(&mut self) {
         self.t_prev = self.t;
@@ -659,7 +705,7 @@ impl<const N: usize> Integrator<N> {
         k: &mut [State<N>; N_STAGES],
     ) -> State<N> {
         match self.method {
-            Method::Dopri5 => k[dopri5::FNEW],
+            Method::Dopri5 | Method::Taylor => k[dopri5::FNEW],
             Method::Dop853 => {
                 let f = sys.rhs(t_new, y_new);
                 self.stats.evaluations += 1;
@@ -698,7 +744,7 @@ impl<const N: usize> Integrator<N> {
         k: &mut [State<N>; N_STAGES],
     ) -> Trial<N> {
         match self.method {
-            Method::Dopri5 => dopri5::attempt(
+            Method::Dopri5 | Method::Taylor => dopri5::attempt(
                 sys, self.t, &self.y, &self.dy, h, t_new, &self.tol, &self.w, k,
             ),
             Method::Dop853 => dop853::attempt(
@@ -708,6 +754,9 @@ impl<const N: usize> Integrator<N> {
     }
 
     fn interpolate(&self, i: usize, t: f64) -> f64 {
+        if self.method == Method::Taylor {
+            return taylor::component(&self.series, self.order, i, t - self.t_prev);
+        }
         let theta = (t - self.t_prev) / self.h_step;
         let th1 = 1.0 - theta;
         let c = &self.cont;
@@ -715,7 +764,7 @@ impl<const N: usize> Integrator<N> {
             // Cubic Hermite on (y_prev, dy_prev, y_end, f_end), written in the same
             // Hairer form as contd5 without its last term.
             let f_end = match self.method {
-                Method::Dopri5 => self.k[dopri5::FNEW][i],
+                Method::Dopri5 | Method::Taylor => self.k[dopri5::FNEW][i],
                 Method::Dop853 => self.k[dop853::FNEW][i],
             };
             let ydiff = self.y_end[i] - self.y_prev[i];
@@ -724,8 +773,8 @@ impl<const N: usize> Integrator<N> {
             return self.y_prev[i] + theta * (ydiff + th1 * (bspl + theta * c3));
         }
         match self.method {
-            // Hairer's contd5.
-            Method::Dopri5 => {
+            // Hairer's contd5 (the Taylor method returned above).
+            Method::Dopri5 | Method::Taylor => {
                 c[0][i] + theta * (c[1][i] + th1 * (c[2][i] + theta * (c[3][i] + th1 * c[4][i])))
             }
             // Hairer's contd8.

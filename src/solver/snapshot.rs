@@ -2,10 +2,11 @@
 //! a snapshot restores bit-identically whatever the serde format (serde_json's default float
 //! parser is not exactly round-tripping, and NaN/inf would not survive JSON at all).
 
+use super::series::MAX_TERMS;
 use super::{Integrator, Method, N_CONT, N_STAGES, SolverStats, State};
 
 /// Bumped when the layout changes.
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 
 #[derive(serde::Serialize, serde::Deserialize)]
 pub(super) struct Snapshot {
@@ -32,6 +33,9 @@ pub(super) struct Snapshot {
     dense_ready: bool,
     /// N_CONT vectors of N, concatenated.
     cont: Vec<u64>,
+    /// The Taylor coefficients, MAX_TERMS vectors of N, concatenated, and their order.
+    series: Vec<u64>,
+    order: usize,
     stats: SolverStats,
 }
 
@@ -94,6 +98,8 @@ impl<const N: usize> From<Integrator<N>> for Snapshot {
             k: bits_all(&s.k),
             dense_ready: s.dense_ready,
             cont: bits_all(&s.cont),
+            series: bits_all(&s.series),
+            order: s.order,
             stats: s.stats,
         }
     }
@@ -136,6 +142,12 @@ impl<const N: usize> TryFrom<Snapshot> for Integrator<N> {
             k: states::<N, N_STAGES>("k", &s.k)?,
             dense_ready: s.dense_ready,
             cont: states::<N, N_CONT>("cont", &s.cont)?,
+            series: states::<N, MAX_TERMS>("series", &s.series)?,
+            order: if s.order < MAX_TERMS {
+                s.order
+            } else {
+                return Err(format!("snapshot field order: {} too large", s.order));
+            },
             stats: s.stats,
         })
     }

@@ -1,0 +1,227 @@
+//! Root isolation of a polynomial on an interval, so that an event locator misses no sign
+//! change however many the interval holds.
+//!
+//! The polynomial is mapped onto `[0, 1]` and written in the Bernstein basis. By Descartes'
+//! rule for that basis, the number of roots in `(0, 1)` is at most the number of sign changes
+//! of the Bernstein coefficients, and has its parity: no change means no root, one change means
+//! exactly one simple crossing. Otherwise the interval is halved (de Casteljau at ½, exact in
+//! binary floating point up to rounding of the averages) and the left half searched first, so
+//! the roots come out in time order.
+
+use super::series::MAX_TERMS;
+
+/// Halvings after which an interval still holding several sign changes is taken as a
+/// tangency (a double root, width 2⁻⁵⁰ of the step): it counts as a crossing only if the
+/// polynomial is not positive at its right end.
+const MAX_DEPTH: u32 = 50;
+
+/// The first sub-interval `[lo, hi]` of `[a, b]` (a < b) in which `p(τ) = Σ c[k]·τ^k` falls from
+/// positive to zero or below, holding that one crossing and no earlier one; `None` if `p` stays
+/// positive on `(a, b]`. If `p(a) ≤ 0` already the answer is `[a, a]`. At most
+/// [`MAX_TERMS`] coefficients are read; non-finite coefficients give `None`.
+pub fn first_fall(c: &[f64], a: f64, b: f64) -> Option<(f64, f64)> {
+    let n = c.len().min(MAX_TERMS);
+    if n == 0 || !(a < b) {
+        return None;
+    }
+    // d(x) = p(a + (b − a)·x): Taylor shift by a (repeated synthetic division), then scale.
+    let mut d = [0.0; MAX_TERMS];
+    d[..n].copy_from_slice(&c[..n]);
+    if a != 0.0 {
+        for i in 0..n {
+            for k in (i..n - 1).rev() {
+                d[k] += a * d[k + 1];
+            }
+        }
+    }
+    let width = b - a;
+    let mut scale = 1.0;
+    for v in d.iter_mut().take(n) {
+        *v *= scale;
+        scale *= width;
+    }
+    if !d[..n].iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    // A root exactly at x = 0 (the lift right after an impact): divide it out; the quotient
+    // has the sign of d on (0, 1].
+    let lead = d[..n].iter().position(|&v| v != 0.0)?;
+    let d = &d[lead..n];
+    if d[0] < 0.0 {
+        return Some((a, a));
+    }
+    let bern = bernstein(d);
+    let (lo, hi) = isolate(&bern[..d.len()], 0.0, 1.0, 0)?;
+    Some((a + width * lo, if hi == 1.0 { b } else { a + width * hi }))
+}
+
+/// Bernstein coefficients on `[0, 1]` of `Σ d[k]·x^k`: `b_i = Σ_{k≤i} C(i,k)/C(n,k)·d[k]`.
+fn bernstein(d: &[f64]) -> [f64; MAX_TERMS] {
+    let n = d.len() - 1;
+    let mut b = [0.0; MAX_TERMS];
+    // binom_n[k] = C(n, k); row[k] = C(i, k), built row by row (Pascal).
+    let mut binom_n = [0.0; MAX_TERMS];
+    binom_n[0] = 1.0;
+    for k in 1..=n {
+        binom_n[k] = binom_n[k - 1] * (n + 1 - k) as f64 / k as f64;
+    }
+    let mut row = [0.0; MAX_TERMS];
+    row[0] = 1.0;
+    for (i, bi) in b.iter_mut().enumerate().take(n + 1) {
+        if i > 0 {
+            for k in (1..=i).rev() {
+                row[k] += row[k - 1];
+            }
+        }
+        let mut s = 0.0;
+        for k in 0..=i {
+            s += row[k] / binom_n[k] * d[k];
+        }
+        *bi = s;
+    }
+    b
+}
+
+/// Sign changes of the non-zero entries.
+fn variations(b: &[f64]) -> u32 {
+    let mut count = 0;
+    let mut last = 0.0f64;
+    for &v in b {
+        if v != 0.0 {
+            if last != 0.0 && (v > 0.0) != (last > 0.0) {
+                count += 1;
+            }
+            last = v;
+        }
+    }
+    count
+}
+
+/// The first fall in `(lo, hi]` of the polynomial with Bernstein coefficients `b` on that
+/// interval, given `b[0] = p(lo) > 0`.
+fn isolate(b: &[f64], lo: f64, hi: f64, depth: u32) -> Option<(f64, f64)> {
+    let n = b.len() - 1;
+    let end = b[n];
+    let v = variations(b);
+    if v == 0 {
+        // Positive throughout, possibly touching zero only at the right end.
+        return (end <= 0.0).then_some((lo, hi));
+    }
+    if v == 1 && end <= 0.0 {
+        return Some((lo, hi));
+    }
+    let mid = 0.5 * (lo + hi);
+    if depth >= MAX_DEPTH || !(lo < mid && mid < hi) {
+        return (end <= 0.0).then_some((lo, hi));
+    }
+    let (left, right) = split(b);
+    if let Some(found) = isolate(&left[..=n], lo, mid, depth + 1) {
+        return Some(found);
+    }
+    // No fall in (lo, mid]: p(mid) > 0, so the right half starts positive.
+    isolate(&right[..=n], mid, hi, depth + 1)
+}
+
+/// De Casteljau at ½: the Bernstein coefficients of both halves.
+fn split(b: &[f64]) -> ([f64; MAX_TERMS], [f64; MAX_TERMS]) {
+    let n = b.len() - 1;
+    let mut work = [0.0; MAX_TERMS];
+    work[..=n].copy_from_slice(b);
+    let mut left = [0.0; MAX_TERMS];
+    let mut right = [0.0; MAX_TERMS];
+    left[0] = work[0];
+    right[n] = work[n];
+    for r in 1..=n {
+        for i in 0..=n - r {
+            work[i] = 0.5 * (work[i] + work[i + 1]);
+        }
+        left[r] = work[0];
+        right[n - r] = work[n - r];
+    }
+    (left, right)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::series::horner;
+
+    /// Coefficients of `s·Π (τ − r_j)`.
+    fn from_roots(s: f64, roots: &[f64]) -> Vec<f64> {
+        let mut c = vec![s];
+        for &r in roots {
+            let mut next = vec![0.0; c.len() + 1];
+            for (k, &ck) in c.iter().enumerate() {
+                next[k + 1] += ck;
+                next[k] -= r * ck;
+            }
+            c = next;
+        }
+        c
+    }
+
+    #[test]
+    fn bernstein_coefficients_reproduce_the_polynomial() {
+        let d = [0.3, -1.0, 2.5, 0.7, -0.2];
+        let b = bernstein(&d);
+        // At x the Bernstein form Σ b_i C(n,i) x^i (1−x)^(n−i) equals the power form.
+        for &x in &[0.0, 0.25, 0.6, 1.0] {
+            let n = 4;
+            let mut binom = 1.0;
+            let mut v = 0.0;
+            for (i, bi) in b.iter().enumerate().take(n + 1) {
+                v += bi * binom * x.powi(i as i32) * (1.0 - x).powi((n - i) as i32);
+                binom *= (n - i) as f64 / (i + 1) as f64;
+            }
+            assert!((v - horner(&d, x)).abs() < 1e-14, "x = {x}");
+        }
+    }
+
+    #[test]
+    fn finds_the_first_of_several_close_roots() {
+        // Positive at 0, falls at 0.3, rises at 0.31, falls at 0.8: the sign at both ends of
+        // [0, 1] is negative, so a test of the endpoints alone would see one root.
+        let c = from_roots(-1.0, &[0.3, 0.31, 0.8]);
+        assert!(horner(&c, 0.0) > 0.0 && horner(&c, 1.0) < 0.0);
+        let (lo, hi) = first_fall(&c, 0.0, 1.0).unwrap();
+        assert!(lo <= 0.3 && 0.3 <= hi && hi < 0.31, "[{lo}, {hi}]");
+        // From just after the rise, the next fall is at 0.8.
+        let (lo, hi) = first_fall(&c, 0.305 + 0.01, 1.0).unwrap();
+        assert!(lo <= 0.8 && 0.8 <= hi, "[{lo}, {hi}]");
+    }
+
+    #[test]
+    fn two_roots_inside_an_interval_positive_at_both_ends() {
+        // Dips below zero between 0.4 and 0.45 and comes back: positive at both ends.
+        let c = from_roots(1.0, &[0.4, 0.45]);
+        let (lo, hi) = first_fall(&c, 0.0, 1.0).unwrap();
+        assert!(lo <= 0.4 && 0.4 <= hi && hi < 0.45, "[{lo}, {hi}]");
+        // A polynomial positive throughout has no fall.
+        assert_eq!(first_fall(&[1.0, 0.0, 1.0], -2.0, 3.0), None);
+    }
+
+    #[test]
+    fn a_root_at_the_start_is_divided_out() {
+        // τ·(0.5 − τ): zero at 0, positive just after, falls at 0.5.
+        let c = [0.0, 0.5, -1.0];
+        let (lo, hi) = first_fall(&c, 0.0, 2.0).unwrap();
+        assert!(lo <= 0.5 && 0.5 <= hi, "[{lo}, {hi}]");
+        // −τ: not positive after 0: immediate.
+        assert_eq!(first_fall(&[0.0, -1.0], 0.0, 1.0), Some((0.0, 0.0)));
+        // A shifted interval.
+        let (lo, hi) = first_fall(&c, 0.25, 0.75).unwrap();
+        assert!(lo <= 0.5 && 0.5 <= hi && lo >= 0.25 && hi <= 0.75);
+    }
+
+    #[test]
+    fn a_double_root_is_a_touch_not_a_fall() {
+        // (τ − 0.5)²: touches zero at 0.5 without crossing.
+        let c = from_roots(1.0, &[0.5, 0.5]);
+        let found = first_fall(&c, 0.0, 1.0);
+        if let Some((lo, hi)) = found {
+            // If rounding makes it dip, the bracket is at the touch.
+            assert!((lo - 0.5).abs() < 1e-6 && (hi - 0.5).abs() < 1e-6);
+        }
+        assert_eq!(first_fall(&[f64::NAN, 1.0], 0.0, 1.0), None);
+    }
+}

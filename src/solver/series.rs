@@ -1,0 +1,100 @@
+//! Automatic differentiation by Taylor-coefficient recurrences: the k-th coefficient of a
+//! product, a square root and a derivative from the lower coefficients of their operands.
+//!
+//! A field built from these is expanded order by order: the coefficients `0..=k` of the
+//! state give those of every intermediate, and the field at order `k` gives the state's
+//! coefficient `k + 1` (`x[k+1] = f[k] / (k + 1)`). The cost of order `p` is `O(p²)`.
+
+/// The most Taylor coefficients a series may have (order + 1): enough for rtol 1e-16 at the
+/// order rule of Jorba–Zou (`⌈−½·ln ε + 1⌉ = 20`) with room to spare.
+pub const MAX_TERMS: usize = 33;
+
+/// Coefficient `k` of the product `a·b`: `Σ_{j=0..k} a[j]·b[k−j]`.
+#[inline]
+pub fn product(a: &[f64], b: &[f64], k: usize) -> f64 {
+    let mut s = 0.0;
+    for j in 0..=k {
+        s += a[j] * b[k - j];
+    }
+    s
+}
+
+/// Coefficient `k` of `s = √x` given `s[0..k]` and `x[0..=k]`:
+/// `s[0] = √x[0]`, `s[k] = (x[k] − Σ_{j=1..k−1} s[j]·s[k−j]) / (2·s[0])` (from `s² = x`).
+/// NaN when `x[0] < 0`; infinite for `k ≥ 1` when `x[0] = 0` (the root is not analytic there).
+#[inline]
+pub fn sqrt(s: &[f64], x: &[f64], k: usize) -> f64 {
+    if k == 0 {
+        return x[0].sqrt();
+    }
+    // The sum is symmetric: pair j with k − j and count the middle term once.
+    let mut acc = 0.0;
+    for j in 1..=(k - 1) / 2 {
+        acc += s[j] * s[k - j];
+    }
+    acc *= 2.0;
+    if k % 2 == 0 {
+        acc += s[k / 2] * s[k / 2];
+    }
+    (x[k] - acc) / (2.0 * s[0])
+}
+
+/// Coefficient `k` of a constant: the constant at order 0, zero above. A field written with it
+/// serves as its own recurrence: at `k = 0` it is the field, at `k > 0` its coefficient `k`.
+#[inline]
+pub fn constant(value: f64, k: usize) -> f64 {
+    if k == 0 { value } else { 0.0 }
+}
+
+/// Coefficient `k + 1` of `x` from coefficient `k` of `x' = f`: `f[k] / (k + 1)`.
+#[inline]
+pub fn integrate(f_k: f64, k: usize) -> f64 {
+    f_k / (k + 1) as f64
+}
+
+/// Evaluates `Σ c[k]·τ^k` (Horner).
+#[inline]
+pub fn horner(c: &[f64], tau: f64) -> f64 {
+    let mut v = 0.0;
+    for &a in c.iter().rev() {
+        v = v * tau + a;
+    }
+    v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Coefficients of a function with known expansion, through the recurrences.
+    #[test]
+    fn sqrt_of_one_plus_t_matches_the_binomial_series() {
+        // x = 1 + 2t + t² = (1 + t)²: √x = 1 + t exactly.
+        let x = [1.0, 2.0, 1.0, 0.0, 0.0, 0.0, 0.0];
+        let mut s = [0.0; 7];
+        for k in 0..7 {
+            s[k] = sqrt(&s, &x, k);
+        }
+        assert_eq!(&s, &[1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        // x = 1 + t: binomial coefficients of 1/2.
+        let x = [1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let mut s = [0.0; 7];
+        let mut binom = 1.0;
+        for k in 0..7 {
+            s[k] = sqrt(&s, &x, k);
+            assert!((s[k] - binom).abs() < 1e-15, "k = {k}: {} vs {binom}", s[k]);
+            binom *= (0.5 - k as f64) / (k + 1) as f64;
+        }
+    }
+
+    #[test]
+    fn product_is_the_cauchy_product() {
+        // (1 + t)·(1 − t) = 1 − t².
+        let a = [1.0, 1.0, 0.0];
+        let b = [1.0, -1.0, 0.0];
+        let c: Vec<f64> = (0..3).map(|k| product(&a, &b, k)).collect();
+        assert_eq!(c, vec![1.0, 0.0, -1.0]);
+        assert_eq!(horner(&[1.0, 2.0, 3.0], 2.0), 17.0);
+        assert_eq!(integrate(6.0, 2), 2.0);
+    }
+}

@@ -1,0 +1,171 @@
+//! The Taylor-series method: one step is the Taylor polynomial of the solution at the step's
+//! start, its coefficients from the system's own recurrences ([`super::OdeSystem::series`]);
+//! the order and the step size come from the tolerance and the last two coefficients
+//! (Jorba & Zou, "A software package for the numerical integration of ODEs by means of
+//! high-order Taylor methods", Exp. Math. 14, 2005, §3.2). The dense output is the polynomial
+//! itself, exact to the step's accuracy over the whole step, so events are located on it by
+//! root isolation ([`super::poly`]).
+
+use super::series::MAX_TERMS;
+use super::{
+    H_MAX, Integrator, OdeSystem, SolverError, State, Tolerances, all_finite, min_step, ratio,
+};
+
+/// The Taylor coefficients of one step: `y(t0 + τ) ≈ Σ_{k=0..=order} c[k]·τ^k`.
+pub(super) type Coefficients<const N: usize> = [State<N>; MAX_TERMS];
+
+/// Jorba–Zou's order for the tolerance `ε`: `⌈−½·ln ε + 1⌉`, with `ε` the absolute tolerance
+/// where it dominates at the current state (`rtol·‖y‖∞ ≤ atol`) and the relative one elsewhere.
+pub(super) fn order<const N: usize>(tol: &Tolerances, y: &State<N>) -> usize {
+    let size = y.amax();
+    let eps = if tol.rtol * size <= tol.atol {
+        tol.atol
+    } else {
+        tol.rtol
+    };
+    // Below the double precision's own accuracy a higher order buys nothing.
+    let eps = eps.max(f64::EPSILON);
+    let p = (-0.5 * eps.ln() + 1.0).ceil();
+    (p as usize).clamp(2, MAX_TERMS - 1)
+}
+
+/// Jorba–Zou's step size: the largest `h` with `|c[p−1]|·h^(p−1)` and `|c[p]|·h^p` both within
+/// the error scale `atol·w_i + rtol·|y_i|` of every component (their first control, taken per
+/// component). Infinite when both coefficients vanish (a polynomial solution).
+pub(super) fn step_size<const N: usize>(
+    c: &Coefficients<N>,
+    p: usize,
+    tol: &Tolerances,
+    w: &State<N>,
+) -> f64 {
+    let mut r_last = 0.0f64;
+    let mut r_prev = 0.0f64;
+    for i in 0..N {
+        let scale = tol.atol * w[i] + tol.rtol * c[0][i].abs();
+        r_last = r_last.max(ratio(c[p][i].abs(), scale));
+        r_prev = r_prev.max(ratio(c[p - 1][i].abs(), scale));
+    }
+    let h_last = r_last.powf(-1.0 / p as f64);
+    let h_prev = r_prev.powf(-1.0 / (p - 1) as f64);
+    h_last.min(h_prev)
+}
+
+/// Component `i` of the polynomial at `τ`.
+#[inline]
+pub(super) fn component<const N: usize>(c: &Coefficients<N>, p: usize, i: usize, tau: f64) -> f64 {
+    let mut v = 0.0;
+    for k in (0..=p).rev() {
+        v = v * tau + c[k][i];
+    }
+    v
+}
+
+/// The polynomial at `τ`.
+pub(super) fn value<const N: usize>(c: &Coefficients<N>, p: usize, tau: f64) -> State<N> {
+    let mut v = c[p];
+    for k in (0..p).rev() {
+        v = v * tau + c[k];
+    }
+    v
+}
+
+/// Its derivative at `τ`.
+pub(super) fn derivative<const N: usize>(c: &Coefficients<N>, p: usize, tau: f64) -> State<N> {
+    let mut v = State::<N>::zeros();
+    for k in (1..=p).rev() {
+        v = v * tau + c[k] * k as f64;
+    }
+    v
+}
+
+impl<const N: usize> Integrator<N> {
+    /// One Taylor step from `(t, y)`: of length `fixed` if given, else Jorba–Zou's step, capped
+    /// by a [`Integrator::limit_next_step`] and clipped to land on `t_max` as the Runge–Kutta
+    /// steps are. There is no error estimate to fail, so no step is rejected; on error the
+    /// last step stays as it was.
+    pub(super) fn taylor_step<S: OdeSystem<N>>(
+        &mut self,
+        sys: &S,
+        fixed: Option<f64>,
+        t_max: f64,
+    ) -> Result<(), SolverError> {
+        if !self.t.is_finite() || !all_finite(&self.y) {
+            return Err(SolverError::NonFinite { t: self.t });
+        }
+        let p = order(&self.tol, &self.y);
+        let mut c: Coefficients<N> = [State::<N>::zeros(); MAX_TERMS];
+        c[0] = self.y;
+        if !sys.series(self.t, &mut c[..=p]) {
+            return Err(SolverError::NoSeries);
+        }
+        self.stats.evaluations += 1;
+        if !c[..=p].iter().all(all_finite) {
+            return Err(SolverError::NonFinite { t: self.t });
+        }
+        let (h, t_new) = match fixed {
+            Some(h) => (h, self.t + h),
+            None => {
+                let mut h = step_size(&c, p, &self.tol, &self.w).min(H_MAX);
+                if let Some(cap) = self.h_next.take() {
+                    h = h.min(cap);
+                }
+                if h.is_nan() || h < min_step(self.t) {
+                    return Err(SolverError::StepSizeUnderflow { t: self.t, h });
+                }
+                // As the Runge–Kutta steps: land on t_max exactly, stretching by up to 1%.
+                if 1.01 * h >= t_max - self.t {
+                    (t_max - self.t, t_max)
+                } else {
+                    (h, self.t + h)
+                }
+            }
+        };
+        if t_new.is_nan() || t_new <= self.t {
+            return Err(SolverError::InvalidTarget {
+                t: self.t,
+                t_max: t_new,
+            });
+        }
+        let y_new = value(&c, p, h);
+        let dy_new = derivative(&c, p, h);
+        if !t_new.is_finite() || !all_finite(&y_new) || !all_finite(&dy_new) {
+            return Err(SolverError::NonFinite { t: self.t });
+        }
+        self.t_prev = self.t;
+        self.y_prev = self.y;
+        self.dy_prev = c[1];
+        self.t = t_new;
+        self.y = y_new;
+        self.dy = dy_new;
+        self.dy_valid = true;
+        self.y_end = y_new;
+        self.h_step = h;
+        self.series = c;
+        self.order = p;
+        self.dense_ready = true;
+        self.stats.steps += 1;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::series::horner;
+
+    #[test]
+    fn order_follows_the_tolerance() {
+        let tol = |rtol, atol| Tolerances { rtol, atol };
+        let y = State::<2>::new(10.0, 0.0);
+        // ε = 1e-10 (relative, since 1e-10·10 > 1e-12): ⌈11.51 + 1⌉ = 13.
+        assert_eq!(order(&tol(1e-10, 1e-12), &y), 13);
+        assert_eq!(order(&tol(1e-6, 1e-12), &y), 8);
+        // Near zero the absolute tolerance decides.
+        assert_eq!(order(&tol(1e-6, 1e-12), &State::<2>::zeros()), 15);
+        let c = [State::<2>::new(1.0, 2.0); MAX_TERMS];
+        assert_eq!(horner(&[1.0, 1.0], 2.0), 3.0);
+        assert_eq!(component(&c, 2, 1, 1.0), 6.0);
+        assert_eq!(value(&c, 2, 1.0), State::<2>::new(3.0, 6.0));
+        assert_eq!(derivative(&c, 2, 1.0), State::<2>::new(3.0, 6.0));
+    }
+}
