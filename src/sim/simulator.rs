@@ -585,6 +585,17 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
                 hi = t;
             }
         }
+        // Newton approaches from one side: probe a few ulps to the other, so the bracketing
+        // search starts from a bracket that narrow rather than from the far end.
+        let probe = 4.0 * f64::EPSILON * t.abs().max(f64::MIN_POSITIVE);
+        let other = if g > 0.0 { t + probe } else { t - probe };
+        if other > lo && other < hi {
+            if lift(other) > 0.0 {
+                lo = other;
+            } else {
+                hi = other;
+            }
+        }
         Some(crossing(lift, lo, hi)?.after)
     }
 
@@ -678,7 +689,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         let t0 = integ.t_prev();
         let distance = |t: f64| section.distance(&integ.dense(t));
         let mut from = self.time;
-        if !(distance(from) > 0.0) {
+        if distance(from).is_nan() || distance(from) <= 0.0 {
             return;
         }
         while from < upto {

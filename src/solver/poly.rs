@@ -6,14 +6,21 @@
 //! of the Bernstein coefficients, and has its parity: no change means no root, one change means
 //! exactly one simple crossing. Otherwise the interval is halved (de Casteljau at ½, exact in
 //! binary floating point up to rounding of the averages) and the left half searched first, so
-//! the roots come out in time order.
+//! the roots come out in time order. Before halving, the part left of where the convex hull of
+//! the Bernstein control points first meets zero is cut off (Bézier clipping, Sederberg &
+//! Nishita 1990): the polynomial lies in that hull, so it has no root there. A root far inside
+//! a long step (a short flight) is then isolated in two or three cuts instead of many halvings.
 
 use super::series::MAX_TERMS;
 
 /// Halvings after which an interval still holding several sign changes is taken as a
 /// tangency (a double root, width 2⁻⁵⁰ of the step): it counts as a crossing only if the
 /// polynomial is not positive at its right end.
-const MAX_DEPTH: u32 = 50;
+const MAX_DEPTH: u32 = 60;
+
+/// A cut is kept only where the polynomial exceeds this fraction of its largest Bernstein
+/// coefficient (far above the rounding of the coefficients, ~1e-15 of it).
+const CLIP_MARGIN: f64 = 1e-8;
 
 /// The first sub-interval `[lo, hi]` of `[a, b]` (a < b) in which `p(τ) = Σ c[k]·τ^k` falls from
 /// positive to zero or below, holding that one crossing and no earlier one; `None` if `p` stays
@@ -21,7 +28,7 @@ const MAX_DEPTH: u32 = 50;
 /// [`MAX_TERMS`] coefficients are read; non-finite coefficients give `None`.
 pub fn first_fall(c: &[f64], a: f64, b: f64) -> Option<(f64, f64)> {
     let n = c.len().min(MAX_TERMS);
-    if n == 0 || !(a < b) {
+    if n == 0 || a.is_nan() || b.is_nan() || a >= b {
         return None;
     }
     // d(x) = p(a + (b − a)·x): Taylor shift by a (repeated synthetic division), then scale.
@@ -50,34 +57,29 @@ pub fn first_fall(c: &[f64], a: f64, b: f64) -> Option<(f64, f64)> {
     if d[0] < 0.0 {
         return Some((a, a));
     }
+    // Cheap exclusion first: d(x) ≥ d0 − Σ|d_k| > 0 on [0, 1].
+    if d[0] > d[1..].iter().map(|v| v.abs()).sum::<f64>() {
+        return None;
+    }
     let bern = bernstein(d);
     let (lo, hi) = isolate(&bern[..d.len()], 0.0, 1.0, 0)?;
     Some((a + width * lo, if hi == 1.0 { b } else { a + width * hi }))
 }
 
-/// Bernstein coefficients on `[0, 1]` of `Σ d[k]·x^k`: `b_i = Σ_{k≤i} C(i,k)/C(n,k)·d[k]`.
+/// Bernstein coefficients on `[0, 1]` of `Σ d[k]·x^k`: `b_i = Σ_{k≤i} C(i,k)·d[k]/C(n,k)`, the
+/// binomial transform of `d[k]/C(n,k)` (done as `n` passes of neighbour sums, no division).
 fn bernstein(d: &[f64]) -> [f64; MAX_TERMS] {
     let n = d.len() - 1;
     let mut b = [0.0; MAX_TERMS];
-    // binom_n[k] = C(n, k); row[k] = C(i, k), built row by row (Pascal).
-    let mut binom_n = [0.0; MAX_TERMS];
-    binom_n[0] = 1.0;
-    for k in 1..=n {
-        binom_n[k] = binom_n[k - 1] * (n + 1 - k) as f64 / k as f64;
+    let mut binom = 1.0;
+    for (k, (bk, dk)) in b.iter_mut().zip(d).enumerate() {
+        *bk = dk / binom;
+        binom = binom * (n - k) as f64 / (k + 1) as f64;
     }
-    let mut row = [0.0; MAX_TERMS];
-    row[0] = 1.0;
-    for (i, bi) in b.iter_mut().enumerate().take(n + 1) {
-        if i > 0 {
-            for k in (1..=i).rev() {
-                row[k] += row[k - 1];
-            }
+    for j in 0..n {
+        for i in (j + 1..=n).rev() {
+            b[i] += b[i - 1];
         }
-        let mut s = 0.0;
-        for k in 0..=i {
-            s += row[k] / binom_n[k] * d[k];
-        }
-        *bi = s;
     }
     b
 }
@@ -110,11 +112,25 @@ fn isolate(b: &[f64], lo: f64, hi: f64, depth: u32) -> Option<(f64, f64)> {
     if v == 1 && end <= 0.0 {
         return Some((lo, hi));
     }
-    let mid = 0.5 * (lo + hi);
-    if depth >= MAX_DEPTH || !(lo < mid && mid < hi) {
+    if depth >= MAX_DEPTH {
         return (end <= 0.0).then_some((lo, hi));
     }
-    let (left, right) = split(b);
+    let clip = hull_zero(b);
+    if clip > 0.0 && clip < 1.0 {
+        let cut = lo + (hi - lo) * clip;
+        let (_, right) = split_at(b, clip);
+        // Near a root the hull is nearly the polynomial and rounding could cut past the root:
+        // keep a cut only where the polynomial is still clearly positive, else halve.
+        let size = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if lo < cut && cut < hi && right[0] > CLIP_MARGIN * size {
+            return isolate(&right[..=n], cut, hi, depth + 1);
+        }
+    }
+    let mid = 0.5 * (lo + hi);
+    if !(lo < mid && mid < hi) {
+        return (end <= 0.0).then_some((lo, hi));
+    }
+    let (left, right) = split_at(b, 0.5);
     if let Some(found) = isolate(&left[..=n], lo, mid, depth + 1) {
         return Some(found);
     }
@@ -122,8 +138,32 @@ fn isolate(b: &[f64], lo: f64, hi: f64, depth: u32) -> Option<(f64, f64)> {
     isolate(&right[..=n], mid, hi, depth + 1)
 }
 
-/// De Casteljau at ½: the Bernstein coefficients of both halves.
-fn split(b: &[f64]) -> ([f64; MAX_TERMS], [f64; MAX_TERMS]) {
+/// Where the convex hull of the control points `(i/n, b_i)` first meets zero, given `b_0 > 0`:
+/// the leftmost zero over the segments from a positive point to a later non-positive one
+/// (slightly shrunk, so rounding cannot cut a root off); 1 if no point is non-positive.
+fn hull_zero(b: &[f64]) -> f64 {
+    let n = b.len() - 1;
+    let mut first = 1.0f64;
+    for i in 1..=n {
+        if b[i] > 0.0 {
+            continue;
+        }
+        let xi = i as f64 / n as f64;
+        if xi >= first {
+            break;
+        }
+        for j in 0..i {
+            if b[j] > 0.0 {
+                let xj = j as f64 / n as f64;
+                first = first.min(xj + (xi - xj) * (b[j] / (b[j] - b[i])));
+            }
+        }
+    }
+    first * (1.0 - 64.0 * f64::EPSILON)
+}
+
+/// De Casteljau at `x` in (0, 1): the Bernstein coefficients of `[0, x]` and `[x, 1]`.
+fn split_at(b: &[f64], x: f64) -> ([f64; MAX_TERMS], [f64; MAX_TERMS]) {
     let n = b.len() - 1;
     let mut work = [0.0; MAX_TERMS];
     work[..=n].copy_from_slice(b);
@@ -131,9 +171,10 @@ fn split(b: &[f64]) -> ([f64; MAX_TERMS], [f64; MAX_TERMS]) {
     let mut right = [0.0; MAX_TERMS];
     left[0] = work[0];
     right[n] = work[n];
+    let y = 1.0 - x;
     for r in 1..=n {
         for i in 0..=n - r {
-            work[i] = 0.5 * (work[i] + work[i + 1]);
+            work[i] = y * work[i] + x * work[i + 1];
         }
         left[r] = work[0];
         right[n - r] = work[n - r];
@@ -165,7 +206,7 @@ mod tests {
         let d = [0.3, -1.0, 2.5, 0.7, -0.2];
         let b = bernstein(&d);
         // At x the Bernstein form Σ b_i C(n,i) x^i (1−x)^(n−i) equals the power form.
-        for &x in &[0.0, 0.25, 0.6, 1.0] {
+        for &x in &[0.0f64, 0.25, 0.6, 1.0] {
             let n = 4;
             let mut binom = 1.0;
             let mut v = 0.0;
@@ -184,7 +225,7 @@ mod tests {
         let c = from_roots(-1.0, &[0.3, 0.31, 0.8]);
         assert!(horner(&c, 0.0) > 0.0 && horner(&c, 1.0) < 0.0);
         let (lo, hi) = first_fall(&c, 0.0, 1.0).unwrap();
-        assert!(lo <= 0.3 && 0.3 <= hi && hi < 0.31, "[{lo}, {hi}]");
+        assert!(lo <= 0.3 && (0.3..0.31).contains(&hi), "[{lo}, {hi}]");
         // From just after the rise, the next fall is at 0.8.
         let (lo, hi) = first_fall(&c, 0.305 + 0.01, 1.0).unwrap();
         assert!(lo <= 0.8 && 0.8 <= hi, "[{lo}, {hi}]");
@@ -195,7 +236,7 @@ mod tests {
         // Dips below zero between 0.4 and 0.45 and comes back: positive at both ends.
         let c = from_roots(1.0, &[0.4, 0.45]);
         let (lo, hi) = first_fall(&c, 0.0, 1.0).unwrap();
-        assert!(lo <= 0.4 && 0.4 <= hi && hi < 0.45, "[{lo}, {hi}]");
+        assert!(lo <= 0.4 && (0.4..0.45).contains(&hi), "[{lo}, {hi}]");
         // A polynomial positive throughout has no fall.
         assert_eq!(first_fall(&[1.0, 0.0, 1.0], -2.0, 3.0), None);
     }

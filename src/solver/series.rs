@@ -5,18 +5,17 @@
 //! state give those of every intermediate, and the field at order `k` gives the state's
 //! coefficient `k + 1` (`x[k+1] = f[k] / (k + 1)`). The cost of order `p` is `O(p²)`.
 
-/// The most Taylor coefficients a series may have (order + 1): enough for rtol 1e-16 at the
-/// order rule of Jorba–Zou (`⌈−½·ln ε + 1⌉ = 20`) with room to spare.
-pub const MAX_TERMS: usize = 33;
+/// The most Taylor coefficients a series may have (order + 1): Jorba–Zou's order rule
+/// `⌈−½·ln ε + 1⌉` gives 20 at the machine epsilon, the smallest tolerance it is given.
+pub const MAX_TERMS: usize = 21;
 
 /// Coefficient `k` of the product `a·b`: `Σ_{j=0..k} a[j]·b[k−j]`.
 #[inline]
 pub fn product(a: &[f64], b: &[f64], k: usize) -> f64 {
-    let mut s = 0.0;
-    for j in 0..=k {
-        s += a[j] * b[k - j];
-    }
-    s
+    a[..=k]
+        .iter()
+        .zip(b[..=k].iter().rev())
+        .fold(0.0, |s, (x, y)| s + x * y)
 }
 
 /// Coefficient `k` of `s = √x` given `s[0..k]` and `x[0..=k]`:
@@ -28,12 +27,13 @@ pub fn sqrt(s: &[f64], x: &[f64], k: usize) -> f64 {
         return x[0].sqrt();
     }
     // The sum is symmetric: pair j with k − j and count the middle term once.
-    let mut acc = 0.0;
-    for j in 1..=(k - 1) / 2 {
-        acc += s[j] * s[k - j];
-    }
-    acc *= 2.0;
-    if k % 2 == 0 {
+    let half = (k - 1) / 2;
+    let mut acc = 2.0
+        * s[1..=half]
+            .iter()
+            .zip(s[k - half..k].iter().rev())
+            .fold(0.0, |a, (u, v)| a + u * v);
+    if k.is_multiple_of(2) {
         acc += s[k / 2] * s[k / 2];
     }
     (x[k] - acc) / (2.0 * s[0])

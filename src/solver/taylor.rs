@@ -50,6 +50,30 @@ pub(super) fn step_size<const N: usize>(
     h_last.min(h_prev)
 }
 
+/// The lowest order `q ≤ p` whose last two terms at the step `h` are within the error scale, as
+/// in [`step_size`]: a step cut short of Jorba–Zou's (by a caller that knows an event is near)
+/// needs fewer terms, and the dense output, the root isolation and the next such step are
+/// cheaper for it.
+pub(super) fn sufficient_order<const N: usize>(
+    c: &Coefficients<N>,
+    p: usize,
+    h: f64,
+    tol: &Tolerances,
+    w: &State<N>,
+) -> usize {
+    let scale = State::<N>::from_fn(|i, _| tol.atol * w[i] + tol.rtol * c[0][i].abs());
+    let within = |k: usize, hk: f64| (0..N).all(|i| ratio(c[k][i].abs() * hk, scale[i]) <= 1.0);
+    let mut h_prev = h;
+    for q in 2..p {
+        let h_q = h_prev * h;
+        if within(q - 1, h_prev) && within(q, h_q) {
+            return q;
+        }
+        h_prev = h_q;
+    }
+    p
+}
+
 /// Component `i` of the polynomial at `τ`.
 #[inline]
 pub(super) fn component<const N: usize>(c: &Coefficients<N>, p: usize, i: usize, tau: f64) -> f64 {
@@ -60,22 +84,19 @@ pub(super) fn component<const N: usize>(c: &Coefficients<N>, p: usize, i: usize,
     v
 }
 
-/// The polynomial at `τ`.
-pub(super) fn value<const N: usize>(c: &Coefficients<N>, p: usize, tau: f64) -> State<N> {
+/// The polynomial and its derivative at `τ` (one Horner pass).
+pub(super) fn value_and_derivative<const N: usize>(
+    c: &Coefficients<N>,
+    p: usize,
+    tau: f64,
+) -> (State<N>, State<N>) {
     let mut v = c[p];
+    let mut d = State::<N>::zeros();
     for k in (0..p).rev() {
+        d = d * tau + v;
         v = v * tau + c[k];
     }
-    v
-}
-
-/// Its derivative at `τ`.
-pub(super) fn derivative<const N: usize>(c: &Coefficients<N>, p: usize, tau: f64) -> State<N> {
-    let mut v = State::<N>::zeros();
-    for k in (1..=p).rev() {
-        v = v * tau + c[k] * k as f64;
-    }
-    v
+    (v, d)
 }
 
 impl<const N: usize> Integrator<N> {
@@ -92,7 +113,18 @@ impl<const N: usize> Integrator<N> {
         if !self.t.is_finite() || !all_finite(&self.y) {
             return Err(SolverError::NonFinite { t: self.t });
         }
-        let p = order(&self.tol, &self.y);
+        // Jorba–Zou's order, or, for a step the caller caps (a short flight), two above the
+        // order the last such step needed: the series then costs O(p²) of a small p.
+        let cap = if fixed.is_none() {
+            self.h_next.take()
+        } else {
+            None
+        };
+        let p_full = order(&self.tol, &self.y);
+        let p = match cap {
+            Some(_) if self.order >= 2 => p_full.min(self.order + 2),
+            _ => p_full,
+        };
         let mut c: Coefficients<N> = [State::<N>::zeros(); MAX_TERMS];
         c[0] = self.y;
         if !sys.series(self.t, &mut c[..=p]) {
@@ -106,7 +138,7 @@ impl<const N: usize> Integrator<N> {
             Some(h) => (h, self.t + h),
             None => {
                 let mut h = step_size(&c, p, &self.tol, &self.w).min(H_MAX);
-                if let Some(cap) = self.h_next.take() {
+                if let Some(cap) = cap {
                     h = h.min(cap);
                 }
                 if h.is_nan() || h < min_step(self.t) {
@@ -126,8 +158,12 @@ impl<const N: usize> Integrator<N> {
                 t_max: t_new,
             });
         }
-        let y_new = value(&c, p, h);
-        let dy_new = derivative(&c, p, h);
+        let p = if cap.is_some() {
+            sufficient_order(&c, p, h, &self.tol, &self.w)
+        } else {
+            p
+        };
+        let (y_new, dy_new) = value_and_derivative(&c, p, h);
         if !t_new.is_finite() || !all_finite(&y_new) || !all_finite(&dy_new) {
             return Err(SolverError::NonFinite { t: self.t });
         }
@@ -165,7 +201,15 @@ mod tests {
         let c = [State::<2>::new(1.0, 2.0); MAX_TERMS];
         assert_eq!(horner(&[1.0, 1.0], 2.0), 3.0);
         assert_eq!(component(&c, 2, 1, 1.0), 6.0);
-        assert_eq!(value(&c, 2, 1.0), State::<2>::new(3.0, 6.0));
-        assert_eq!(derivative(&c, 2, 1.0), State::<2>::new(3.0, 6.0));
+        let (v, d) = value_and_derivative(&c, 2, 1.0);
+        assert_eq!(v, State::<2>::new(3.0, 6.0));
+        assert_eq!(d, State::<2>::new(3.0, 6.0));
+        // 1 + 2τ + 3τ² at τ = 2: 17, derivative 2 + 6τ = 14.
+        let mut c = [State::<1>::zeros(); MAX_TERMS];
+        (c[0][0], c[1][0], c[2][0]) = (1.0, 2.0, 3.0);
+        assert_eq!(
+            value_and_derivative(&c, 2, 2.0),
+            (State::<1>::new(17.0), State::<1>::new(14.0))
+        );
     }
 }
