@@ -34,7 +34,7 @@ fn closed_form_accumulation_time() {
 
 #[test]
 fn bypass_lands_on_the_accumulation_time() {
-    for method in [Method::Dopri5, Method::Dop853] {
+    for method in Method::ALL {
         let events = run(method, ImpactPolicy::default());
         // Constant acceleration: the bypass applies at the very first impact.
         assert_eq!(events.len(), 1, "{method}: {events:?}");
@@ -58,7 +58,7 @@ fn resolved_impacts_approach_the_accumulation_time_geometrically() {
         bypass: false,
         settle_speed: 1e-9,
     };
-    for method in [Method::Dopri5, Method::Dop853] {
+    for method in Method::ALL {
         let events = run(method, policy);
         let impacts: Vec<&Event<2>> = events
             .iter()

@@ -26,7 +26,7 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn advancing_allocates_nothing() {
-    for method in [Method::Dopri5, Method::Dop853] {
+    for method in Method::ALL {
         let params = ValveParams::default();
         let options = SimOptions {
             method,

@@ -23,7 +23,7 @@ fn events(method: Method, pieces: u32) -> Vec<Event<3>> {
 
 #[test]
 fn one_call_and_twenty_thousand_calls_agree() {
-    for method in [Method::Dopri5, Method::Dop853] {
+    for method in Method::ALL {
         let whole = events(method, 1);
         let cut = events(method, 20_000);
         assert!(whole.len() > 50, "{method}: only {} events", whole.len());

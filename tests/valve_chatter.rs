@@ -58,7 +58,7 @@ fn chatter_end(method: Method, eps: Option<f64>) -> (ChatterEnd<3>, usize) {
 
 #[test]
 fn bypass_agrees_with_brute_force_to_about_eps() {
-    for method in [Method::Dopri5, Method::Dop853] {
+    for method in Method::ALL {
         let (truth, n_brute) = chatter_end(method, None);
         assert!(
             n_brute > 50,

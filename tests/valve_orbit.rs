@@ -7,7 +7,7 @@ use relief_valve::solver::Method;
 
 #[test]
 fn orbit_matches_the_thesis() {
-    for method in [Method::Dopri5, Method::Dop853] {
+    for method in Method::ALL {
         let options = SimOptions {
             method,
             ..SimOptions::default()

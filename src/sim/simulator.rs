@@ -670,49 +670,32 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
     ) {
         let integ = &self.integrator;
         let Some(c) = integ.polynomial() else { return };
-        // The distance's coefficients, and those of its negative (to find where it is positive
-        // again after a crossing).
         let sign = match section.direction {
             Crossing::Falling => 1.0,
             Crossing::Rising => -1.0,
         };
-        let mut fall = [0.0; MAX_TERMS];
-        for (g, ck) in fall.iter_mut().zip(c) {
+        let mut distance_series = [0.0; MAX_TERMS];
+        for (g, ck) in distance_series.iter_mut().zip(c) {
             *g = sign * ck[section.component];
         }
-        fall[0] -= sign * section.value;
-        let mut rise = fall;
-        for v in rise.iter_mut() {
-            *v = -*v;
-        }
-        let n = c.len();
+        distance_series[0] -= sign * section.value;
         let t0 = integ.t_prev();
         let distance = |t: f64| section.distance(&integ.dense(t));
-        let mut from = self.time;
-        if distance(from).is_nan() || distance(from) <= 0.0 {
-            return;
-        }
-        while from < upto {
-            let Some((lo, hi)) = poly::first_fall(&fall[..n], from - t0, upto - t0) else {
-                return;
-            };
-            let (a, b) = ((t0 + lo).max(from), (t0 + hi).min(upto));
-            let Some(found) = crossing(distance, a, b) else {
-                return;
-            };
-            observer.on_section(found.after, &integ.dense(found.after), self.mode);
-            // Past the crossing: go on from where the distance is positive again.
-            let Some((lo, hi)) = poly::first_fall(&rise[..n], found.after - t0, upto - t0) else {
-                return;
-            };
-            let Some(back) = crossing(distance, t0 + lo, (t0 + hi).min(upto)) else {
-                return;
-            };
-            if !(back.after > from && distance(back.after) > 0.0) {
-                return;
+        let mut last = self.time;
+        let range = (self.time - t0, upto - t0);
+        // A piece reported at the very start (the distance not positive there) is no crossing;
+        // the walk goes on to the falls after it.
+        poly::falls(&distance_series[..c.len()], range.0, range.1, |lo, hi| {
+            let (a, b) = ((t0 + lo).max(last), (t0 + hi).min(upto));
+            if distance(a) > 0.0
+                && distance(b) <= 0.0
+                && let Some(found) = crossing(distance, a, b)
+            {
+                observer.on_section(found.after, &integ.dense(found.after), self.mode);
+                last = found.after;
             }
-            from = back.after;
-        }
+            true
+        });
     }
 
     fn emit_samples<O: Observer<N>>(&mut self, grid: &mut SampleGrid, upto: f64, observer: &mut O) {

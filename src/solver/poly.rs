@@ -27,9 +27,21 @@ const CLIP_MARGIN: f64 = 1e-8;
 /// positive on `(a, b]`. If `p(a) ≤ 0` already the answer is `[a, a]`. At most
 /// [`MAX_TERMS`] coefficients are read; non-finite coefficients give `None`.
 pub fn first_fall(c: &[f64], a: f64, b: f64) -> Option<(f64, f64)> {
+    let mut found = None;
+    falls(c, a, b, |lo, hi| {
+        found = Some((lo, hi));
+        false
+    });
+    found
+}
+
+/// Every fall of `p(τ) = Σ c[k]·τ^k` from positive to zero or below in `(a, b]`, in time order,
+/// each as a sub-interval `[lo, hi]` holding that crossing alone (`[a, a]` first if `p` is not
+/// positive just after `a`); rises are passed over. `visit` returns whether to go on.
+pub fn falls(c: &[f64], a: f64, b: f64, mut visit: impl FnMut(f64, f64) -> bool) {
     let n = c.len().min(MAX_TERMS);
     if n == 0 || a.is_nan() || b.is_nan() || a >= b {
-        return None;
+        return;
     }
     // d(x) = p(a + (b − a)·x): Taylor shift by a (repeated synthetic division), then scale.
     let mut d = [0.0; MAX_TERMS];
@@ -48,22 +60,25 @@ pub fn first_fall(c: &[f64], a: f64, b: f64) -> Option<(f64, f64)> {
         scale *= width;
     }
     if !d[..n].iter().all(|v| v.is_finite()) {
-        return None;
+        return;
     }
     // A root exactly at x = 0 (the lift right after an impact): divide it out; the quotient
     // has the sign of d on (0, 1].
-    let lead = d[..n].iter().position(|&v| v != 0.0)?;
+    let Some(lead) = d[..n].iter().position(|&v| v != 0.0) else {
+        return;
+    };
     let d = &d[lead..n];
-    if d[0] < 0.0 {
-        return Some((a, a));
+    if d[0] < 0.0 && !visit(a, a) {
+        return;
     }
     // Cheap exclusion first: d(x) ≥ d0 − Σ|d_k| > 0 on [0, 1].
     if d[0] > d[1..].iter().map(|v| v.abs()).sum::<f64>() {
-        return None;
+        return;
     }
     let bern = bernstein(d);
-    let (lo, hi) = isolate(&bern[..d.len()], 0.0, 1.0, 0)?;
-    Some((a + width * lo, if hi == 1.0 { b } else { a + width * hi }))
+    let mut to_time =
+        |lo: f64, hi: f64| visit(a + width * lo, if hi == 1.0 { b } else { a + width * hi });
+    walk(&bern[..d.len()], 0.0, 1.0, 0, &mut to_time);
 }
 
 /// Bernstein coefficients on `[0, 1]` of `Σ d[k]·x^k`: `b_i = Σ_{k≤i} C(i,k)·d[k]/C(n,k)`, the
@@ -99,63 +114,62 @@ fn variations(b: &[f64]) -> u32 {
     count
 }
 
-/// The first fall in `(lo, hi]` of the polynomial with Bernstein coefficients `b` on that
-/// interval, given `b[0] = p(lo) > 0`.
-fn isolate(b: &[f64], lo: f64, hi: f64, depth: u32) -> Option<(f64, f64)> {
+/// Visits the falls in `(lo, hi]` of the polynomial with Bernstein coefficients `b` on that
+/// interval, in order; returns whether to go on.
+fn walk(b: &[f64], lo: f64, hi: f64, depth: u32, visit: &mut dyn FnMut(f64, f64) -> bool) -> bool {
     let n = b.len() - 1;
+    let Some(&start) = b.iter().find(|v| **v != 0.0) else {
+        // Identically zero: no fall.
+        return true;
+    };
     let end = b[n];
+    // Over the whole interval the polynomial goes from positive to not positive.
+    let net_fall = start > 0.0 && end <= 0.0;
     let v = variations(b);
-    if v == 0 {
-        // Positive throughout, possibly touching zero only at the right end.
-        return (end <= 0.0).then_some((lo, hi));
+    // No sign change, or one: at most one crossing, a fall exactly when the ends say so.
+    if v <= 1 || depth >= MAX_DEPTH {
+        return if net_fall { visit(lo, hi) } else { true };
     }
-    if v == 1 && end <= 0.0 {
-        return Some((lo, hi));
-    }
-    if depth >= MAX_DEPTH {
-        return (end <= 0.0).then_some((lo, hi));
-    }
-    let clip = hull_zero(b);
+    let sign = start.signum();
+    let clip = hull_zero(b, sign);
     if clip > 0.0 && clip < 1.0 {
         let cut = lo + (hi - lo) * clip;
         let (_, right) = split_at(b, clip);
         // Near a root the hull is nearly the polynomial and rounding could cut past the root:
-        // keep a cut only where the polynomial is still clearly positive, else halve.
+        // keep a cut only where the polynomial is still clearly away from zero, else halve.
         let size = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        if lo < cut && cut < hi && right[0] > CLIP_MARGIN * size {
-            return isolate(&right[..=n], cut, hi, depth + 1);
+        if lo < cut && cut < hi && sign * right[0] > CLIP_MARGIN * size {
+            return walk(&right[..=n], cut, hi, depth + 1, visit);
         }
     }
     let mid = 0.5 * (lo + hi);
     if !(lo < mid && mid < hi) {
-        return (end <= 0.0).then_some((lo, hi));
+        return if net_fall { visit(lo, hi) } else { true };
     }
     let (left, right) = split_at(b, 0.5);
-    if let Some(found) = isolate(&left[..=n], lo, mid, depth + 1) {
-        return Some(found);
-    }
-    // No fall in (lo, mid]: p(mid) > 0, so the right half starts positive.
-    isolate(&right[..=n], mid, hi, depth + 1)
+    walk(&left[..=n], lo, mid, depth + 1, visit) && walk(&right[..=n], mid, hi, depth + 1, visit)
 }
 
-/// Where the convex hull of the control points `(i/n, b_i)` first meets zero, given `b_0 > 0`:
-/// the leftmost zero over the segments from a positive point to a later non-positive one
-/// (slightly shrunk, so rounding cannot cut a root off); 1 if no point is non-positive.
-fn hull_zero(b: &[f64]) -> f64 {
+/// Where the convex hull of the control points `(i/n, sign·b_i)` first meets zero, given
+/// `sign·b_0 > 0`: the leftmost zero over the segments from a positive point to a later
+/// non-positive one (slightly shrunk, so rounding cannot cut a root off); 1 if there is none.
+fn hull_zero(b: &[f64], sign: f64) -> f64 {
     let n = b.len() - 1;
     let mut first = 1.0f64;
     for i in 1..=n {
-        if b[i] > 0.0 {
+        let bi = sign * b[i];
+        if bi > 0.0 {
             continue;
         }
         let xi = i as f64 / n as f64;
         if xi >= first {
             break;
         }
-        for j in 0..i {
-            if b[j] > 0.0 {
+        for (j, &bj) in b.iter().enumerate().take(i) {
+            let bj = sign * bj;
+            if bj > 0.0 {
                 let xj = j as f64 / n as f64;
-                first = first.min(xj + (xi - xj) * (b[j] / (b[j] - b[i])));
+                first = first.min(xj + (xi - xj) * (bj / (bj - bi)));
             }
         }
     }
@@ -252,6 +266,37 @@ mod tests {
         // A shifted interval.
         let (lo, hi) = first_fall(&c, 0.25, 0.75).unwrap();
         assert!(lo <= 0.5 && 0.5 <= hi && lo >= 0.25 && hi <= 0.75);
+    }
+
+    #[test]
+    fn all_falls_come_in_order_and_rises_are_passed_over() {
+        // Falls at 0.1, 0.5 and 0.9, rises at 0.3 and 0.7 (positive at 0).
+        let c = from_roots(-1.0, &[0.1, 0.3, 0.5, 0.7, 0.9]);
+        let mut seen = Vec::new();
+        falls(&c, 0.0, 1.0, |lo, hi| {
+            seen.push((lo, hi));
+            true
+        });
+        assert_eq!(seen.len(), 3, "{seen:?}");
+        for ((lo, hi), root) in seen.iter().zip([0.1, 0.5, 0.9]) {
+            assert!(
+                *lo <= root && root <= *hi,
+                "[{lo}, {hi}] should hold {root}"
+            );
+            for other in [0.1, 0.3, 0.5, 0.7, 0.9] {
+                assert!(
+                    other == root || !(*lo <= other && other <= *hi),
+                    "[{lo}, {hi}]"
+                );
+            }
+        }
+        // Stopping after the first.
+        let mut count = 0;
+        falls(&c, 0.0, 1.0, |_, _| {
+            count += 1;
+            false
+        });
+        assert_eq!(count, 1);
     }
 
     #[test]

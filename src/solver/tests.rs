@@ -554,3 +554,172 @@ fn method_names_and_tolerance_validation() {
         .is_ok()
     );
 }
+
+// The Taylor method: the test systems' coefficient recurrences.
+
+/// y'' = −y with its recurrence `c[k+1] = (c[k][1], −c[k][0]) / (k + 1)`.
+struct SeriesOscillator;
+impl OdeSystem<2> for SeriesOscillator {
+    fn rhs(&self, t: f64, y: &State<2>) -> State<2> {
+        Oscillator.rhs(t, y)
+    }
+    fn series(&self, _t: f64, c: &mut [State<2>]) -> bool {
+        for k in 0..c.len() - 1 {
+            c[k + 1] = Oscillator.rhs(0.0, &c[k]) / (k + 1) as f64;
+        }
+        true
+    }
+}
+
+/// y' = y·cos t: the product of y's series with cos's, `cos(t0 + τ) = Σ cos(t0 + kπ/2)/k!·τ^k`.
+struct SeriesExpSin;
+impl OdeSystem<1> for SeriesExpSin {
+    fn rhs(&self, t: f64, y: &State<1>) -> State<1> {
+        ExpSin.rhs(t, y)
+    }
+    fn series(&self, t: f64, c: &mut [State<1>]) -> bool {
+        let n = c.len();
+        let mut cos = [0.0; series::MAX_TERMS];
+        let mut factorial = 1.0;
+        for (k, ck) in cos.iter_mut().enumerate().take(n) {
+            if k > 0 {
+                factorial *= k as f64;
+            }
+            *ck = (t + k as f64 * std::f64::consts::FRAC_PI_2).cos() / factorial;
+        }
+        let mut y = [0.0; series::MAX_TERMS];
+        for k in 0..n - 1 {
+            y[k] = c[k][0];
+            c[k + 1][0] = series::integrate(series::product(&y, &cos, k), k);
+        }
+        true
+    }
+}
+
+/// Global error at t = 2 of fixed Taylor steps h, at the order the tolerance gives.
+fn taylor_fixed_error(rtol: f64, h: f64) -> f64 {
+    let tol = Tolerances { rtol, atol: 0.0 };
+    let mut ig = started(
+        Method::Taylor,
+        tol,
+        &SeriesOscillator,
+        State::<2>::new(1.0, 0.0),
+    );
+    let n = (2.0 / h).round() as usize;
+    for _ in 0..n {
+        ig.fixed_step(&SeriesOscillator, h).unwrap();
+    }
+    (ig.y()[0] - ig.t().cos()).abs()
+}
+
+#[test]
+fn taylor_converges_at_the_order_jorba_zou_give() {
+    // rtol 1e-3 → ⌈3.45 + 1⌉ = 5; rtol 1e-6 → ⌈6.9 + 1⌉ = 8 (the state is of size 1).
+    for (rtol, order, hs) in [(1e-3, 5.0, [0.2, 0.1, 0.05]), (1e-6, 8.0, [0.4, 0.2, 0.1])] {
+        let errs: Vec<f64> = hs.iter().map(|&h| taylor_fixed_error(rtol, h)).collect();
+        let orders = observed_orders(&errs);
+        eprintln!("taylor rtol {rtol:e}: errors {errs:?}, orders {orders:?}");
+        for o in orders {
+            assert!((o - order).abs() < 0.5, "order {o} vs {order}");
+        }
+    }
+}
+
+#[test]
+fn taylor_adaptive_runs_meet_the_tolerance_without_rejections() {
+    let tol = Tolerances {
+        rtol: 1e-10,
+        atol: 1e-12,
+    };
+    let t_end = 20.0;
+    let mut ig = started(
+        Method::Taylor,
+        tol,
+        &SeriesOscillator,
+        State::<2>::new(1.0, 0.0),
+    );
+    run_to(&mut ig, &SeriesOscillator, t_end);
+    assert_eq!(ig.t(), t_end);
+    let err = (ig.y()[0] - t_end.cos())
+        .abs()
+        .max((ig.y()[1] + t_end.sin()).abs());
+    let s = ig.stats();
+    eprintln!("taylor: error {err:e}, {s:?}");
+    assert!(err < 50.0 * tol.rtol, "error {err:e}");
+    assert_eq!(s.rejected, 0);
+    // One series per step, and the one evaluation of the start.
+    assert_eq!(s.evaluations, s.steps + 1);
+
+    let mut ig = started(Method::Taylor, tol, &SeriesExpSin, State::<1>::new(1.0));
+    run_to(&mut ig, &SeriesExpSin, t_end);
+    let err = (ig.y()[0] - exp_sin(t_end)).abs() / exp_sin(t_end);
+    eprintln!(
+        "taylor: exp(sin t) relative error {err:e}, {:?}",
+        ig.stats()
+    );
+    assert!(err < 50.0 * tol.rtol, "error {err:e}");
+}
+
+#[test]
+fn taylor_dense_output_is_the_polynomial_of_the_step() {
+    let mut ig = started(
+        Method::Taylor,
+        Tolerances::default(),
+        &SeriesExpSin,
+        State::<1>::new(1.0),
+    );
+    for _ in 0..4 {
+        ig.step(&SeriesExpSin, 10.0).unwrap();
+    }
+    let (t0, t1) = (ig.t_prev(), ig.t());
+    let c = ig.polynomial().unwrap();
+    for theta in [0.0, 0.3, 0.7, 1.0] {
+        let t = t0 + theta * (t1 - t0);
+        let horner = c.iter().rev().fold(0.0, |v, ck| v * (t - t0) + ck[0]);
+        assert!((ig.dense(t)[0] - horner).abs() <= 1e-15 * horner.abs());
+        assert!((ig.dense(t)[0] - exp_sin(t)).abs() < 1e-8, "at {t}");
+    }
+    assert_eq!(ig.dense(t1), *ig.y());
+    // Runge–Kutta methods have no polynomial.
+    let mut rk = started(
+        Method::Dop853,
+        Tolerances::default(),
+        &Oscillator,
+        State::<2>::new(1.0, 0.0),
+    );
+    rk.step(&Oscillator, 1.0).unwrap();
+    assert!(rk.polynomial().is_none());
+}
+
+#[test]
+fn taylor_refuses_a_system_without_series_and_restores_bit_identically() {
+    let mut ig = started(
+        Method::Taylor,
+        Tolerances::default(),
+        &Oscillator,
+        State::<2>::new(1.0, 0.0),
+    );
+    assert_eq!(ig.step(&Oscillator, 1.0), Err(SolverError::NoSeries));
+    assert_eq!(ig.t(), 0.0);
+
+    let mut a = started(
+        Method::Taylor,
+        Tolerances::default(),
+        &SeriesExpSin,
+        State::<1>::new(1.0),
+    );
+    for _ in 0..7 {
+        a.step(&SeriesExpSin, 50.0).unwrap();
+    }
+    let json = serde_json::to_string(&a).unwrap();
+    let mut b: Integrator<1> = serde_json::from_str(&json).unwrap();
+    let tm = 0.5 * (a.t_prev() + a.t());
+    assert_eq!(a.dense(tm)[0].to_bits(), b.dense(tm)[0].to_bits());
+    for _ in 0..40 {
+        a.step(&SeriesExpSin, 50.0).unwrap();
+        b.step(&SeriesExpSin, 50.0).unwrap();
+        assert_eq!(a.t().to_bits(), b.t().to_bits());
+        assert_eq!(a.y()[0].to_bits(), b.y()[0].to_bits());
+    }
+    assert_eq!(a.stats(), b.stats());
+}
