@@ -89,7 +89,7 @@ impl HybridModel<2> for BouncingBall {
 impl SeriesModel<2> for BouncingBall {
     fn flight_series(&self, c: &mut [State<2>]) {
         for k in 0..c.len().saturating_sub(1) {
-            c[k + 1] = self.field_term(&c[k], k) / (k + 1) as f64;
+            c[k + 1] = self.field_term(&c[k], k) * series::reciprocal(k);
         }
     }
 

@@ -69,7 +69,7 @@ pub fn flight_series(p: &ValveParams, c: &mut [State<3>]) {
         pressure[k] = c[k][2];
         root[k] = series::sqrt(&root, &pressure, k);
         let flow_k = series::product(&lift, &root, k);
-        c[k + 1] = field_term(p, &c[k], flow_k, k) / (k + 1) as f64;
+        c[k + 1] = field_term(p, &c[k], flow_k, k) * series::reciprocal(k);
     }
 }
 

@@ -41,14 +41,19 @@ pub trait OdeSystem<const N: usize> {
 }
 
 /// Which integration method to use.
+///
+/// The default is the method measured fastest at the default tolerance on the valve
+/// (`valve bench`: t ∈ [0, 100], q = 0.01, rtol 1e-10): the Taylor method. A caller whose
+/// system lacks the series recurrences gets [`SolverError::NoSeries`] from it; the hybrid
+/// simulator then runs DOP853, the fastest of the Runge–Kutta methods, instead.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Method {
     /// Dormand–Prince 5(4) with 4th-order dense output.
-    #[default]
     Dopri5,
     /// Dormand–Prince 8(5,3) with 7th-order dense output.
     Dop853,
     /// Taylor series of variable order and step size; needs [`OdeSystem::series`].
+    #[default]
     Taylor,
 }
 

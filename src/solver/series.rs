@@ -46,10 +46,27 @@ pub fn constant(value: f64, k: usize) -> f64 {
     if k == 0 { value } else { 0.0 }
 }
 
+/// `1 / (k + 1)` for every order, so the recurrences multiply instead of divide.
+const RECIPROCALS: [f64; MAX_TERMS] = {
+    let mut r = [0.0; MAX_TERMS];
+    let mut k = 0;
+    while k < MAX_TERMS {
+        r[k] = 1.0 / (k + 1) as f64;
+        k += 1;
+    }
+    r
+};
+
+/// `1 / (k + 1)`, the factor taking coefficient `k` of `x'` to coefficient `k + 1` of `x`.
+#[inline]
+pub fn reciprocal(k: usize) -> f64 {
+    RECIPROCALS.get(k).copied().unwrap_or(1.0 / (k + 1) as f64)
+}
+
 /// Coefficient `k + 1` of `x` from coefficient `k` of `x' = f`: `f[k] / (k + 1)`.
 #[inline]
 pub fn integrate(f_k: f64, k: usize) -> f64 {
-    f_k / (k + 1) as f64
+    f_k * reciprocal(k)
 }
 
 /// Evaluates `Σ c[k]·τ^k` (Horner).

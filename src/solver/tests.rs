@@ -530,7 +530,7 @@ fn method_names_and_tolerance_validation() {
     }
     assert_eq!("DOP853".parse::<Method>().unwrap(), Method::Dop853);
     assert!("rk4".parse::<Method>().is_err());
-    assert_eq!(Method::default(), Method::Dopri5);
+    assert_eq!(Method::default(), Method::Taylor);
     assert!(Tolerances::default().validate().is_ok());
     for (rtol, atol) in [
         (0.0, 1e-12),

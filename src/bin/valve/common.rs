@@ -66,7 +66,7 @@ pub struct SolverArgs {
     /// Absolute tolerance of the integrator.
     #[arg(long, default_value_t = Tolerances::default().atol)]
     pub atol: f64,
-    /// Integration method: dopri5 or dop853.
+    /// Integration method: taylor (the default, measured fastest), dop853 or dopri5.
     #[arg(long, default_value_t = Method::default())]
     pub method: Method,
     /// Resolve every impact instead of applying the chatter bypass.
