@@ -1,6 +1,6 @@
 //! `valve bench`: throughput of the native simulator for every method, checked against DOP853
 //! at rtol 1e-12, and (`--sweep`) the cost and error of each method over tolerances 1e-6 …
-//! 1e-14 against an rtol 1e-14 reference. A benchmark, never a test: the machines are shared and
+//! 1e-14 (atol = rtol/100) against DOP853 at rtol 1e-14, atol 1e-16. A benchmark, never a test: the machines are shared and
 //! noisy, so each number is the best of `--repeat` runs and the load average is printed.
 
 use std::path::PathBuf;
@@ -20,7 +20,14 @@ const TARGET_IMPACTS_PER_SECOND: f64 = 3e6;
 const REFERENCE_RTOL: f64 = 1e-12;
 /// The tolerances of the sweep, and its reference.
 const SWEEP: [f64; 9] = [1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14];
-const SWEEP_REFERENCE_RTOL: f64 = 1e-14;
+const SWEEP_REFERENCE: Tolerances = Tolerances {
+    rtol: 1e-14,
+    atol: 1e-16,
+};
+/// The sweep's atol is this fraction of its rtol: with a fixed atol (1e-12), the lift near the
+/// seat limits every method, DOP853 at rtol 1e-14 included (its release times then differ by
+/// 2e-10 from those at atol 1e-16).
+const SWEEP_ATOL_PER_RTOL: f64 = 1e-2;
 
 #[derive(Args, Debug)]
 pub struct BenchArgs {
@@ -52,7 +59,7 @@ pub struct BenchArgs {
 
 /// One timed configuration.
 struct Measured {
-    rtol: f64,
+    tol: Tolerances,
     /// Best wall time of the runs [s].
     wall: f64,
     counts: relief_valve::sim::Counts,
@@ -72,7 +79,7 @@ struct Agreement {
 /// A run from release over `[0, t_end]`, its wall time, and the simulator at the end.
 fn run_once(
     method: Method,
-    rtol: f64,
+    tol: Tolerances,
     t_end: f64,
     events: &mut Vec<Event<3>>,
 ) -> CliResult<(f64, Simulator<ReliefValve, 3>)> {
@@ -81,10 +88,7 @@ fn run_once(
     let start = State::<3>::from(params.release_state());
     let options = SimOptions {
         method,
-        tolerances: Tolerances {
-            rtol,
-            ..Tolerances::default()
-        },
+        tolerances: tol,
         ..SimOptions::default()
     };
     let mut sim = Simulator::new(valve, 0.0, start, options)?;
@@ -96,18 +100,18 @@ fn run_once(
 }
 
 /// Best of `repeat` timed runs (recording the events into a list reserved beforehand).
-fn measure(method: Method, rtol: f64, t_end: f64, repeat: u32) -> CliResult<Measured> {
+fn measure(method: Method, tol: Tolerances, t_end: f64, repeat: u32) -> CliResult<Measured> {
     let mut events = Vec::with_capacity(1 << 16);
     let mut best = f64::INFINITY;
     let mut last = None;
     for _ in 0..repeat {
-        let (wall, sim) = run_once(method, rtol, t_end, &mut events)?;
+        let (wall, sim) = run_once(method, tol, t_end, &mut events)?;
         best = best.min(wall);
         last = Some(sim);
     }
     let sim = last.ok_or_else(|| CliError("--repeat must be >= 1".into()))?;
     Ok(Measured {
-        rtol,
+        tol,
         wall: best,
         counts: sim.counts(),
         events,
@@ -168,7 +172,11 @@ pub fn run(args: &BenchArgs) -> CliResult {
     if args.csv.is_some() || args.svg.is_some() {
         return Err(CliError("--csv and --svg go with --sweep".into()));
     }
-    let reference = measure(Method::Dop853, REFERENCE_RTOL, args.t_end, 1)?;
+    let at = |rtol| Tolerances {
+        rtol,
+        ..Tolerances::default()
+    };
+    let reference = measure(Method::Dop853, at(REFERENCE_RTOL), args.t_end, 1)?;
     let q = ValveParams::default().q;
     if !args.json {
         println!(
@@ -194,7 +202,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
         );
     }
     for method in methods {
-        let m = measure(method, args.rtol, args.t_end, args.repeat)?;
+        let m = measure(method, at(args.rtol), args.t_end, args.repeat)?;
         let agreement = compare(&m, &reference);
         let c = m.counts;
         let rate = c.impacts as f64 / m.wall;
@@ -203,7 +211,8 @@ pub fn run(args: &BenchArgs) -> CliResult {
                 "{}",
                 serde_json::json!({
                     "engine": format!("native {method}"),
-                    "rtol": m.rtol,
+                    "rtol": m.tol.rtol,
+                    "atol": m.tol.atol,
                     "wall_s": m.wall,
                     "impacts": c.impacts,
                     "bypasses": c.bypasses,
@@ -243,16 +252,18 @@ pub fn run(args: &BenchArgs) -> CliResult {
     Ok(())
 }
 
-/// The tolerance sweep: every method at every tolerance, against DOP853 at rtol 1e-14.
+/// The tolerance sweep: every method at every tolerance, against DOP853 at the tightest.
 fn sweep(args: &BenchArgs, methods: &[Method]) -> CliResult {
     let repeat = args.repeat.clamp(1, 5);
-    let reference = measure(Method::Dop853, SWEEP_REFERENCE_RTOL, args.t_end, 1)?;
+    let reference = measure(Method::Dop853, SWEEP_REFERENCE, args.t_end, 1)?;
     println!(
         "Tolerance sweep, t in [0, {:e}], q = {:e}, best of {repeat} runs, load average {:.2}; \
-         errors against DOP853 at rtol {SWEEP_REFERENCE_RTOL:e} (atol 1e-12 throughout).\n",
+         atol = rtol/100; errors against DOP853 at rtol {:e}, atol {:e}.\n",
         args.t_end,
         ValveParams::default().q,
-        load_average()
+        load_average(),
+        SWEEP_REFERENCE.rtol,
+        SWEEP_REFERENCE.atol,
     );
     println!(
         "| rtol | method | wall [s] | steps | evaluations | release-time error | end-state error |"
@@ -262,9 +273,13 @@ fn sweep(args: &BenchArgs, methods: &[Method]) -> CliResult {
     let mut rows = Vec::new();
     for &rtol in &SWEEP {
         for &method in methods {
-            let m = measure(method, rtol, args.t_end, repeat)?;
+            let tol = Tolerances {
+                rtol,
+                atol: rtol * SWEEP_ATOL_PER_RTOL,
+            };
+            let m = measure(method, tol, args.t_end, repeat)?;
             let a = compare(&m, &reference);
-            let is_reference = method == Method::Dop853 && rtol == SWEEP_REFERENCE_RTOL;
+            let is_reference = method == Method::Dop853 && tol == SWEEP_REFERENCE;
             let show = |v: f64| {
                 if is_reference {
                     "(reference)".to_string()
@@ -319,7 +334,7 @@ fn sweep_plot(methods: &[Method], rows: &[SweepRow]) -> CliResult<String> {
     // it is drawn at the double precision of the release times instead.
     let floor = 1e-16;
     let mut error = Panel::new(
-        "release-time error against DOP853 at rtol 1e-14",
+        "release-time error against DOP853 at rtol 1e-14, atol 1e-16",
         "log10 rtol",
         "log10 max |t_release - t_ref|",
     );
