@@ -2,10 +2,11 @@
 //! Nordmark–Piiroinen chatter bypass, a native hybrid simulator, and an FMI C ABI.
 //!
 //! Layers, each knowing only the one below it:
-//! - [`model`]: the valve's physics (spec §1–4), pure functions;
-//! - [`solver`]: embedded Runge–Kutta steppers with dense output, knowing nothing of valves;
+//! - [`solver`]: Runge–Kutta and Taylor steppers with dense output, knowing nothing of valves;
+//! - [`model`]: the valve's physics (spec §1–4), pure functions, and the model contract
+//!   [`model::HybridModel`] the simulator drives;
 //! - [`sim`]: the hybrid event loop (flight, stick, impacts, release, bypass), generic over
-//!   [`sim::HybridModel`];
+//!   [`sim::HybridModel`] (the same trait, re-exported);
 //! - [`fmi`]: the FMI 2.0 and 3.0 FMUs (C ABIs, variable table, model descriptions), over `model`
 //!   and `sim`;
 //! - [`analysis`]: orbits, sections, bifurcation diagrams and the 1-D map, over `sim`.
