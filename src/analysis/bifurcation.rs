@@ -20,6 +20,7 @@ pub enum Param {
     Q,
     Delta,
     R,
+    Kappa,
 }
 
 impl Param {
@@ -28,6 +29,7 @@ impl Param {
             Param::Q => "q",
             Param::Delta => "delta",
             Param::R => "r",
+            Param::Kappa => "kappa",
         }
     }
 
@@ -38,8 +40,19 @@ impl Param {
             Param::Q => p.q = value,
             Param::Delta => p.delta = value,
             Param::R => p.r = value,
+            Param::Kappa => p.kappa = value,
         }
         p
+    }
+
+    /// The current value of this parameter in `p`.
+    pub fn get(self, p: &ValveParams) -> f64 {
+        match self {
+            Param::Q => p.q,
+            Param::Delta => p.delta,
+            Param::R => p.r,
+            Param::Kappa => p.kappa,
+        }
     }
 }
 
