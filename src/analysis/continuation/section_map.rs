@@ -52,6 +52,9 @@ pub struct MapValue {
 
 #[derive(Default)]
 struct ReturnRecorder {
+    /// Returns wanted: events after the last one (the run goes on to the end of its slice) are
+    /// not part of the map.
+    wanted: usize,
     impacts: Vec<u64>,
     current: u64,
     chatters: u64,
@@ -63,6 +66,9 @@ struct ReturnRecorder {
 
 impl Observer<{ super::variational::DIM }> for ReturnRecorder {
     fn on_event(&mut self, event: &Event<{ super::variational::DIM }>) {
+        if self.crossings.len() >= self.wanted {
+            return;
+        }
         match event.kind {
             EventKind::Impact => {
                 self.current += 1;
@@ -83,6 +89,9 @@ impl Observer<{ super::variational::DIM }> for ReturnRecorder {
     }
 
     fn on_section(&mut self, time: f64, s: &Extended, _mode: Mode) {
+        if self.crossings.len() >= self.wanted {
+            return;
+        }
         self.crossings.push((time, *s));
         self.impacts.push(self.current);
         self.current = 0;
@@ -137,7 +146,10 @@ impl MapSetup {
         let y0 = State::<3>::new(x[0], x[1], self.section);
         let options = with_section(&self.sim, self.section);
         let mut sim = Simulator::new(model, 0.0, start(&y0), options)?;
-        let mut rec = ReturnRecorder::default();
+        let mut rec = ReturnRecorder {
+            wanted: self.returns,
+            ..ReturnRecorder::default()
+        };
         // Short slices stop the run soon after the last crossing.
         const SLICE: f64 = 0.25;
         let mut last = 0.0;
@@ -157,7 +169,6 @@ impl MapSetup {
         let (time, s) = rec.crossings[self.returns - 1];
         let (y, m) = split(&s);
         let (point, jac_x, jac_p, time_gradient) = project(&self.params, &y, &m);
-        rec.impacts.truncate(self.returns);
         Ok(MapValue {
             point,
             jac_x,

@@ -19,6 +19,7 @@ pub enum ParamArg {
     Q,
     Delta,
     R,
+    Kappa,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -108,6 +109,7 @@ pub fn run(args: &BifurcationArgs) -> CliResult {
         ParamArg::Q => Param::Q,
         ParamArg::Delta => Param::Delta,
         ParamArg::R => Param::R,
+        ParamArg::Kappa => Param::Kappa,
     };
     let coordinate = match args.coordinate {
         CoordinateArg::Lift => Coordinate::Lift,

@@ -5,6 +5,7 @@ mod bench;
 mod bifurcation;
 mod border;
 mod common;
+mod continue_;
 mod equilibrium;
 mod family;
 mod map;
@@ -45,6 +46,8 @@ enum Command {
     Equilibrium(equilibrium::EquilibriumArgs),
     /// The approximate 1-D Poincaré map at the border orbit: fitted constants and plots.
     Map(map::MapArgs),
+    /// Continuation of a periodic orbit in one parameter: stability and special points.
+    Continue(continue_::ContinueArgs),
 }
 
 /// Parses the arguments; a usage error is reported in one line with exit status 2.
@@ -83,6 +86,7 @@ fn main() {
         Command::Bifurcation(args) => bifurcation::run(args),
         Command::Equilibrium(args) => equilibrium::run(args),
         Command::Map(args) => map::run(args),
+        Command::Continue(args) => continue_::run(args),
     };
     if let Err(common::CliError(message)) = result {
         eprintln!("valve: error: {}", message.replace('\n', " "));

@@ -1,0 +1,365 @@
+//! `valve continue`: pseudo-arclength continuation of the periodic orbit found at `--from`, with
+//! Floquet multipliers and special points; the branch file (CSV), a plot and a JSON summary (or,
+//! with `--json`, the special points alone).
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+use nalgebra::Vector2;
+use relief_valve::analysis::bifurcation::Param;
+use relief_valve::analysis::continuation::branch::{
+    Branch, BranchPoint, Settings, SpecialKind, Stop, continue_branch, doubled_start,
+};
+use relief_valve::analysis::continuation::section_map::MapSetup;
+use relief_valve::analysis::continuation::shooting::{attractor, fixed_point};
+use relief_valve::analysis::plot::{Panel, Series, Style, render_svg};
+use relief_valve::analysis::poincare::THESIS_SECTION;
+
+use crate::bifurcation::ParamArg;
+use crate::common::{CliError, CliResult, ModelArgs, SolverArgs, finite, write_text};
+
+#[derive(Args, Debug)]
+pub struct ContinueArgs {
+    /// The continuation parameter (the others come from the model flags).
+    #[arg(long, value_enum, default_value = "q")]
+    pub param: ParamArg,
+    /// Start value: the orbit is the forward attractor there (or --lift/--velocity).
+    #[arg(long)]
+    pub from: f64,
+    /// End value: the branch stops when the parameter passes it.
+    #[arg(long)]
+    pub to: f64,
+    /// The period (returns to the section) of the orbit; detected from the attractor if absent.
+    #[arg(long)]
+    pub period: Option<usize>,
+    /// A start point on the section instead of the attractor (needs --velocity too).
+    #[arg(long, requires = "start_velocity")]
+    pub start_lift: Option<f64>,
+    #[arg(long, requires = "start_lift")]
+    pub start_velocity: Option<f64>,
+    /// Section crossings discarded before the attractor is taken.
+    #[arg(long, default_value_t = 300)]
+    pub transient: usize,
+    /// Crossings in which the attractor's period is detected.
+    #[arg(long, default_value_t = 64)]
+    pub samples: usize,
+    /// The section `pressure = VALUE`, falling.
+    #[arg(long, default_value_t = THESIS_SECTION)]
+    pub section: f64,
+    /// A return fails when it takes longer than this.
+    #[arg(long, default_value_t = 50.0)]
+    pub max_return_time: f64,
+    /// First arclength step (default: 1/200 of the interval).
+    #[arg(long)]
+    pub step: Option<f64>,
+    /// Smallest step before the branch is given up (default: 1e-9 of the interval).
+    #[arg(long)]
+    pub step_min: Option<f64>,
+    /// Largest step (default: 1/20 of the interval).
+    #[arg(long)]
+    pub step_max: Option<f64>,
+    #[arg(long, default_value_t = 2000)]
+    pub max_points: usize,
+    /// Newton tolerance on |P^k(x) − x|.
+    #[arg(long, default_value_t = 1e-11)]
+    pub newton_tol: f64,
+    /// Width of the parameter bracket of a located special point.
+    #[arg(long, default_value_t = 1e-10)]
+    pub locate_tol: f64,
+    /// Switch onto the doubled orbit at period doublings, this many times in a row
+    /// (0: do not switch).
+    #[arg(long, default_value_t = 1)]
+    pub doublings: usize,
+    /// Distance from the period-doubling point along the flip direction to start the doubled
+    /// branch.
+    #[arg(long, default_value_t = 1e-5)]
+    pub switch_amplitude: f64,
+    /// The branch file: one row per point and per special point (label column).
+    #[arg(long)]
+    pub output: Option<PathBuf>,
+    /// SVG: section lift and largest |multiplier| against the parameter.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Print the special points as a JSON list instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub solver: SolverArgs,
+}
+
+pub fn param_of(arg: ParamArg) -> Param {
+    match arg {
+        ParamArg::Q => Param::Q,
+        ParamArg::Delta => Param::Delta,
+        ParamArg::R => Param::R,
+        ParamArg::Kappa => Param::Kappa,
+    }
+}
+
+fn settings(args: &ContinueArgs) -> CliResult<Settings> {
+    let mut s = Settings::for_interval(args.from, args.to);
+    if let Some(v) = args.step {
+        s.step = finite("step", v)?;
+    }
+    if let Some(v) = args.step_min {
+        s.step_min = finite("step-min", v)?;
+    }
+    if let Some(v) = args.step_max {
+        s.step_max = finite("step-max", v)?;
+    }
+    s.step_max = s.step_max.max(s.step);
+    s.step_min = s.step_min.min(s.step);
+    s.max_points = args.max_points;
+    s.newton.tolerance = finite("newton-tol", args.newton_tol)?;
+    s.locate_tolerance = finite("locate-tol", args.locate_tol)?;
+    Ok(s)
+}
+
+/// All branches: the first, then the doubled ones switched onto at period doublings.
+pub fn branches(args: &ContinueArgs) -> CliResult<Vec<Branch>> {
+    finite("from", args.from)?;
+    finite("to", args.to)?;
+    finite("section", args.section)?;
+    let param = param_of(args.param);
+    let base = param.set(&args.model.params()?, args.from);
+    param.set(&base, args.to).validate()?;
+    let settings = settings(args)?;
+    let mut setup = MapSetup {
+        params: base,
+        param,
+        section: args.section,
+        returns: 1,
+        max_return_time: args.max_return_time,
+        sim: args.solver.options()?,
+    };
+    let (x0, detected) = match (args.start_lift, args.start_velocity) {
+        (Some(l), Some(v)) => (Vector2::new(l, v), 1),
+        _ => attractor(&setup, args.transient, args.samples.max(2), 1e-7, 32)
+            .map_err(|e| CliError(e.to_string()))?,
+    };
+    setup.returns = args.period.unwrap_or(detected);
+    let start = fixed_point(&setup, x0, &settings.newton).map_err(|e| CliError(e.to_string()))?;
+    let first = continue_branch(&setup, &start, &settings, None)?;
+    let mut out = vec![first];
+    let mut frontier = 0;
+    for _ in 0..args.doublings {
+        let current = out[frontier].clone();
+        let Some(pd) = current
+            .special
+            .iter()
+            .find(|s| s.kind == SpecialKind::PeriodDoubling && s.smooth && s.located)
+        else {
+            break;
+        };
+        let from = MapSetup {
+            returns: current.returns,
+            ..setup
+        };
+        match doubled_start(&from, pd, args.switch_amplitude, &settings) {
+            Ok((doubled, start, away)) => {
+                let branch = continue_branch(&doubled, &start, &settings, Some(away))?;
+                out.push(branch);
+                frontier = out.len() - 1;
+            }
+            Err(e) => {
+                out[frontier]
+                    .warnings
+                    .push(format!("branch switching failed: {e}"));
+                break;
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn row(label: &str, p: &BranchPoint) -> String {
+    let impacts: Vec<String> = p.impacts.iter().map(|i| i.to_string()).collect();
+    let mu_abs = (p.multipliers[0][0].powi(2) + p.multipliers[0][1].powi(2)).sqrt();
+    format!(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+        p.index,
+        label,
+        p.value,
+        p.lift,
+        p.velocity,
+        p.period,
+        p.returns,
+        p.norm,
+        if p.stable { "stable" } else { "unstable" },
+        p.multipliers[0][0],
+        p.multipliers[0][1],
+        p.multipliers[1][0],
+        p.multipliers[1][1],
+        mu_abs,
+        impacts.join(" "),
+        p.complete_chatter,
+        p.stick_time,
+        p.min_impact_speed,
+        p.newton_iterations,
+        p.step,
+    )
+}
+
+/// The branch file: every point, and each special point as a labelled row after the point
+/// before it.
+pub fn branch_csv(branches: &[Branch]) -> String {
+    let mut csv = String::new();
+    for (b, branch) in branches.iter().enumerate() {
+        if b == 0 {
+            csv.push_str(&format!(
+                "branch,point,label,{},lift,velocity,period,returns,norm,stability,mu1_re,mu1_im,\
+                 mu2_re,mu2_im,mu_max_abs,impacts,complete_chatter,stick_time,min_impact_speed,\
+                 newton_iterations,step\n",
+                branch.parameter
+            ));
+        }
+        for p in &branch.points {
+            csv.push_str(&format!("{b},{}", row("", p)));
+            for s in branch.special.iter().filter(|s| s.point.index == p.index) {
+                let point = BranchPoint {
+                    value: s.value,
+                    ..s.point.clone()
+                };
+                csv.push_str(&format!("{b},{}", row(s.kind.label(), &point)));
+            }
+        }
+    }
+    csv
+}
+
+fn plot(branches: &[Branch]) -> CliResult<String> {
+    let name = branches.first().map_or("parameter", |b| b.parameter);
+    let mut lift = Panel::new(
+        "Continuation: section lift of the periodic orbits",
+        name,
+        "lift at section",
+    );
+    let mut stability = Panel::new("Largest Floquet multiplier", name, "|μ|max");
+    for branch in branches {
+        let stable: Vec<(f64, f64)> = branch
+            .points
+            .iter()
+            .filter(|p| p.stable)
+            .map(|p| (p.value, p.lift))
+            .collect();
+        let unstable: Vec<(f64, f64)> = branch
+            .points
+            .iter()
+            .filter(|p| !p.stable)
+            .map(|p| (p.value, p.lift))
+            .collect();
+        let k = branch.returns;
+        lift = lift
+            .with(Series::new(Style::Dots, stable).labelled(format!("period {k}, stable")))
+            .with(Series::new(Style::Dots, unstable).labelled(format!("period {k}, unstable")));
+        stability = stability.with(
+            Series::new(
+                Style::Line,
+                branch
+                    .points
+                    .iter()
+                    .map(|p| {
+                        let m = p.multipliers[0];
+                        (p.value, (m[0] * m[0] + m[1] * m[1]).sqrt())
+                    })
+                    .collect(),
+            )
+            .labelled(format!("period {k}")),
+        );
+    }
+    let specials: Vec<(f64, f64)> = branches
+        .iter()
+        .flat_map(|b| b.special.iter())
+        .filter(|s| s.kind != SpecialKind::Grazing)
+        .map(|s| (s.value, s.point.lift))
+        .collect();
+    lift = lift.with(Series::new(Style::Markers, specials).labelled("saddle-node, PD, border"));
+    let xs: Vec<f64> = branches
+        .iter()
+        .flat_map(|b| b.points.iter().map(|p| p.value))
+        .collect();
+    let (lo, hi) = xs
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    stability = stability.with(Series::new(Style::Thin, vec![(lo, 1.0), (hi, 1.0)]));
+    render_svg(&[lift, stability], 900, 800).map_err(CliError)
+}
+
+pub fn run(args: &ContinueArgs) -> CliResult {
+    let started = Instant::now();
+    let all = branches(args)?;
+    let wall = started.elapsed().as_secs_f64();
+    if let Some(path) = &args.output {
+        write_text(path, &branch_csv(&all))?;
+    }
+    if let Some(path) = &args.plot {
+        write_text(path, &plot(&all)?)?;
+    }
+    let special: Vec<serde_json::Value> = all
+        .iter()
+        .flat_map(|b| b.special.iter().map(move |s| (b.returns, s)))
+        .map(|(k, s)| {
+            serde_json::json!({
+                "kind": s.kind.name(),
+                "parameter": s.parameter,
+                "value": s.value,
+                "multipliers": s.multipliers,
+                "bracket": s.bracket,
+                "located": s.located,
+                "smooth": s.smooth,
+                "period": k,
+                "lift": s.point.lift,
+                "velocity": s.point.velocity,
+                "detail": s.detail,
+            })
+        })
+        .collect();
+    if args.json {
+        println!("{}", serde_json::Value::Array(special));
+    } else {
+        let branches: Vec<serde_json::Value> = all
+            .iter()
+            .map(|b| {
+                let count = |k: SpecialKind| b.special.iter().filter(|s| s.kind == k).count();
+                serde_json::json!({
+                    "period": b.returns,
+                    "points": b.points.len(),
+                    "first": b.points.first().map(|p| p.value),
+                    "last": b.points.last().map(|p| p.value),
+                    "stop": b.stop,
+                    "saddle_nodes": count(SpecialKind::SaddleNode),
+                    "period_doublings": count(SpecialKind::PeriodDoubling),
+                    "grazings": count(SpecialKind::Grazing),
+                    "borders": count(SpecialKind::Border),
+                    "warnings": b.warnings,
+                    "evaluations": b.evaluations,
+                })
+            })
+            .collect();
+        println!(
+            "{}",
+            serde_json::json!({
+                "parameter": all.first().map(|b| b.parameter),
+                "branches": branches,
+                "special": special,
+                "wall_time_s": wall,
+            })
+        );
+    }
+    let failed: Vec<String> = all
+        .iter()
+        .filter_map(|b| match &b.stop {
+            Stop::Failed { reason } => Some(format!("period {}: {reason}", b.returns)),
+            _ => None,
+        })
+        .collect();
+    if !failed.is_empty() {
+        eprintln!("valve: continue: {}", failed.join("; "));
+    }
+    Ok(())
+}
