@@ -6,12 +6,14 @@
 //! - [`floquet`]: multipliers and the test functions of the bifurcations;
 //! - [`shooting`]: Newton on `P^k(x) = x`, started from the forward attractor;
 //! - [`branch`]: pseudo-arclength continuation with step control, special points located on the
-//!   branch, and the switch onto the doubled orbit at a period doubling.
+//!   branch, and the switch onto the doubled orbit at a period doubling;
+//! - [`two_param`]: the border and the first period doubling followed in a second parameter.
 
 pub mod branch;
 pub mod floquet;
 pub mod section_map;
 pub mod shooting;
+pub mod two_param;
 pub mod variational;
 
 use crate::analysis::poincare::AnalysisError;

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use clap::Args;
+use clap::{Args, ValueEnum};
 use nalgebra::Vector2;
 use relief_valve::analysis::bifurcation::Param;
 use relief_valve::analysis::continuation::branch::{
@@ -13,11 +13,19 @@ use relief_valve::analysis::continuation::branch::{
 };
 use relief_valve::analysis::continuation::section_map::MapSetup;
 use relief_valve::analysis::continuation::shooting::{attractor, fixed_point};
+use relief_valve::analysis::continuation::two_param::{border_curve, period_doubling_curve};
+use relief_valve::analysis::family::linspace;
 use relief_valve::analysis::plot::{Panel, Series, Style, render_svg};
 use relief_valve::analysis::poincare::THESIS_SECTION;
 
 use crate::bifurcation::ParamArg;
 use crate::common::{CliError, CliResult, ModelArgs, SolverArgs, finite, write_text};
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum CurveArg {
+    Border,
+    PeriodDoubling,
+}
 
 #[derive(Args, Debug)]
 pub struct ContinueArgs {
@@ -84,6 +92,23 @@ pub struct ContinueArgs {
     /// Print the special points as a JSON list instead of the summary.
     #[arg(long)]
     pub json: bool,
+    /// Follow a special point in a second parameter instead: the border q_c or the first
+    /// period doubling q_PD, located in q (in --from..--to at the first value) at each value.
+    #[arg(long, value_enum)]
+    pub two_param: Option<CurveArg>,
+    /// The second parameter of --two-param.
+    #[arg(long, value_enum, default_value = "r")]
+    pub second: ParamArg,
+    #[arg(long)]
+    pub second_from: Option<f64>,
+    #[arg(long)]
+    pub second_to: Option<f64>,
+    /// Values of the second parameter (evenly spaced, ends included).
+    #[arg(long, default_value_t = 11)]
+    pub n: usize,
+    /// With --two-param period-doubling: the q window around the previous q_PD searched next.
+    #[arg(long, default_value_t = 2e-5)]
+    pub window: f64,
     #[command(flatten)]
     pub model: ModelArgs,
     #[command(flatten)]
@@ -290,7 +315,99 @@ fn plot(branches: &[Branch]) -> CliResult<String> {
     render_svg(&[lift, stability], 900, 800).map_err(CliError)
 }
 
+/// `--two-param`: the curve of the border or of the first period doubling.
+fn run_two_param(args: &ContinueArgs, curve: CurveArg) -> CliResult {
+    let (Some(a), Some(b)) = (args.second_from, args.second_to) else {
+        return Err(CliError(
+            "--two-param needs --second-from and --second-to".into(),
+        ));
+    };
+    finite("second-from", a)?;
+    finite("second-to", b)?;
+    finite("from", args.from)?;
+    finite("to", args.to)?;
+    finite("window", args.window)?;
+    if args.n == 0 {
+        return Err(CliError("--n must be at least 1".into()));
+    }
+    let second = param_of(args.second);
+    if second == Param::Q {
+        return Err(CliError(
+            "--second must be delta, r or kappa (q is the first)".into(),
+        ));
+    }
+    let base = args.model.params()?;
+    let values = linspace(a, b, args.n);
+    for &v in &values {
+        second.set(&base, v).validate()?;
+    }
+    let setup = MapSetup {
+        params: base,
+        param: Param::Q,
+        section: args.section,
+        returns: 1,
+        max_return_time: args.max_return_time,
+        sim: args.solver.options()?,
+    };
+    let started = Instant::now();
+    let (name, points) = match curve {
+        CurveArg::Border => (
+            "q_c",
+            border_curve(&setup, second, &values, args.from, args.to, args.locate_tol),
+        ),
+        CurveArg::PeriodDoubling => (
+            "q_pd",
+            period_doubling_curve(&setup, second, &values, args.from, args.to, args.window),
+        ),
+    };
+    let wall = started.elapsed().as_secs_f64();
+    if let Some(path) = &args.output {
+        let mut csv = format!("{},{name},width,lift,velocity,error\n", second.name());
+        for p in &points {
+            csv.push_str(&format!(
+                "{},{},{},{},{},{}\n",
+                p.second,
+                p.q,
+                p.width,
+                p.lift,
+                p.velocity,
+                p.error.replace(',', ";")
+            ));
+        }
+        write_text(path, &csv)?;
+    }
+    if let Some(path) = &args.plot {
+        let found: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|p| p.q.is_finite())
+            .map(|p| (p.second, p.q))
+            .collect();
+        let panel = Panel::new(
+            &format!("{name} against {}", second.name()),
+            second.name(),
+            name,
+        )
+        .with(Series::new(Style::Line, found.clone()))
+        .with(Series::new(Style::Markers, found));
+        write_text(path, &render_svg(&[panel], 900, 500).map_err(CliError)?)?;
+    }
+    println!(
+        "{}",
+        serde_json::json!({
+            "curve": name,
+            "second": second.name(),
+            "points": points,
+            "found": points.iter().filter(|p| p.q.is_finite()).count(),
+            "wall_time_s": wall,
+        })
+    );
+    Ok(())
+}
+
 pub fn run(args: &ContinueArgs) -> CliResult {
+    if let Some(curve) = args.two_param {
+        return run_two_param(args, curve);
+    }
     let started = Instant::now();
     let all = branches(args)?;
     let wall = started.elapsed().as_secs_f64();
