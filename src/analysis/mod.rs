@@ -8,6 +8,7 @@ pub mod continuation;
 pub mod equilibrium;
 pub mod family;
 pub mod fit;
+pub mod homoclinic;
 pub mod map;
 pub mod orbit;
 pub mod plot;

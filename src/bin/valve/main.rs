@@ -8,6 +8,7 @@ mod common;
 mod continue_;
 mod equilibrium;
 mod family;
+mod homoclinic;
 mod map;
 mod orbit;
 mod poincare;
@@ -48,6 +49,8 @@ enum Command {
     Map(map::MapArgs),
     /// Continuation of a periodic orbit in one parameter: stability and special points.
     Continue(continue_::ContinueArgs),
+    /// Search for the Shilnikov homoclinic orbit: manifolds of the equilibrium on a sphere.
+    Homoclinic(homoclinic::HomoclinicArgs),
 }
 
 /// Parses the arguments; a usage error is reported in one line with exit status 2.
@@ -87,6 +90,7 @@ fn main() {
         Command::Equilibrium(args) => equilibrium::run(args),
         Command::Map(args) => map::run(args),
         Command::Continue(args) => continue_::run(args),
+        Command::Homoclinic(args) => homoclinic::run(args),
     };
     if let Err(common::CliError(message)) = result {
         eprintln!("valve: error: {}", message.replace('\n', " "));
