@@ -4,9 +4,11 @@
 
 pub mod bifurcation;
 pub mod border;
+pub mod continuation;
 pub mod equilibrium;
 pub mod family;
 pub mod fit;
+pub mod homoclinic;
 pub mod map;
 pub mod orbit;
 pub mod plot;

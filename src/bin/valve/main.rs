@@ -5,8 +5,10 @@ mod bench;
 mod bifurcation;
 mod border;
 mod common;
+mod continue_;
 mod equilibrium;
 mod family;
+mod homoclinic;
 mod map;
 mod orbit;
 mod poincare;
@@ -45,6 +47,10 @@ enum Command {
     Equilibrium(equilibrium::EquilibriumArgs),
     /// The approximate 1-D Poincaré map at the border orbit: fitted constants and plots.
     Map(map::MapArgs),
+    /// Continuation of a periodic orbit in one parameter: stability and special points.
+    Continue(continue_::ContinueArgs),
+    /// Search for the Shilnikov homoclinic orbit: manifolds of the equilibrium on a sphere.
+    Homoclinic(homoclinic::HomoclinicArgs),
 }
 
 /// Parses the arguments; a usage error is reported in one line with exit status 2.
@@ -83,6 +89,8 @@ fn main() {
         Command::Bifurcation(args) => bifurcation::run(args),
         Command::Equilibrium(args) => equilibrium::run(args),
         Command::Map(args) => map::run(args),
+        Command::Continue(args) => continue_::run(args),
+        Command::Homoclinic(args) => homoclinic::run(args),
     };
     if let Err(common::CliError(message)) = result {
         eprintln!("valve: error: {}", message.replace('\n', " "));
