@@ -6,8 +6,10 @@
 //! - [`solver`]: embedded Runge–Kutta steppers with dense output, knowing nothing of valves;
 //! - [`sim`]: the hybrid event loop (flight, stick, impacts, release, bypass), generic over
 //!   [`sim::HybridModel`];
-//! - [`fmi`]: the FMI 2.0 and 3.0 FMUs (C ABIs, variable table, model descriptions), over `model`
-//!   and `sim`;
+//! - [`fmi`]: the FMI 2.0 and 3.0 layer (C ABIs, generic instance, model descriptions), knowing
+//!   models only through a small interface;
+//! - [`components`]: the FMUs, one model adapter each (variable table, description, binding to
+//!   the physics), and the registry of them;
 //! - [`analysis`]: orbits, sections, bifurcation diagrams and the 1-D map, over `sim`.
 
 // The library is loaded into other people's processes (the FMU): no path of it may panic on
@@ -24,6 +26,7 @@
 )]
 
 pub mod analysis;
+pub mod components;
 pub mod fmi;
 pub mod model;
 pub mod sim;

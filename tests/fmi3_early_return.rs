@@ -1,7 +1,7 @@
 //! `Simulator::advance_to_event` (what FMI 3.0 Co-Simulation's early return runs on): stopping
 //! at every event and continuing gives exactly the uninterrupted run.
 
-use relief_valve::fmi::valve::sim_options;
+use relief_valve::components::relief_valve::sim_options;
 use relief_valve::model::{ReliefValve, State, ValveParams};
 use relief_valve::sim::{Event, Simulator};
 

@@ -3,9 +3,9 @@
 
 use std::ffi::{CString, c_void};
 
+use relief_valve::components::relief_valve::{ValveFmu, sim_options};
 use relief_valve::fmi::fmi2::*;
-use relief_valve::fmi::model_description::guid;
-use relief_valve::fmi::valve::sim_options;
+use relief_valve::fmi::model_description;
 use relief_valve::model::{ReliefValve, State, ValveParams};
 use relief_valve::sim::{Event, EventKind, Mode, Observer, Simulator};
 
@@ -30,7 +30,7 @@ fn instantiate() -> Fmi2Component {
         component_environment: std::ptr::null_mut::<c_void>(),
     };
     let name = CString::new("rust").unwrap();
-    let g = CString::new(guid()).unwrap();
+    let g = CString::new(model_description::guid::<ValveFmu>()).unwrap();
     let c = fmi2Instantiate(
         name.as_ptr(),
         1,
@@ -111,7 +111,7 @@ fn a_panic_free_refusal_of_bad_steps() {
 /// instance still answers.
 #[test]
 fn a_hopelessly_stiff_step_is_an_error_not_a_hang() {
-    use relief_valve::fmi::variables::{Var, vr};
+    use relief_valve::components::relief_valve::variables::{Var, vr};
     let callbacks = CallbackFunctions {
         logger: None,
         allocate_memory: None,
@@ -120,7 +120,7 @@ fn a_hopelessly_stiff_step_is_an_error_not_a_hang() {
         component_environment: std::ptr::null_mut::<c_void>(),
     };
     let name = CString::new("stiff").unwrap();
-    let g = CString::new(guid()).unwrap();
+    let g = CString::new(model_description::guid::<ValveFmu>()).unwrap();
     let c = fmi2Instantiate(
         name.as_ptr(),
         1,

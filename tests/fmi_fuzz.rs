@@ -12,9 +12,11 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::ffi::{CString, c_char, c_int, c_void};
 use std::sync::atomic::{AtomicIsize, AtomicUsize, Ordering};
 
+use relief_valve::components::ADAPTERS;
 use relief_valve::fmi::fmi2::*;
 use relief_valve::fmi::fmi3::*;
-use relief_valve::fmi::model_description::{guid, instantiation_token};
+use relief_valve::fmi::model_interface::Version;
+use relief_valve::fmi::registry;
 
 /// Counts live heap bytes, to detect leaks.
 struct Counting;
@@ -94,14 +96,35 @@ impl Rng {
         }
     }
 
-    /// A value reference: mostly this FMU's (0..=21), sometimes anything.
+    /// A value reference: mostly one of some FMU's, sometimes anything.
     fn vr(&mut self) -> u32 {
         if self.chance(85) {
-            self.below(22) as u32
+            self.below(largest_vr() + 1) as u32
         } else {
             self.next() as u32
         }
     }
+}
+
+/// The largest value reference of any registered FMU.
+fn largest_vr() -> usize {
+    ADAPTERS
+        .iter()
+        .flat_map(|a| (a.rows)())
+        .map(|r| r.vr as usize)
+        .max()
+        .unwrap_or(0)
+}
+
+/// The guid or instantiation token of a random registered FMU, or a bad one.
+fn token(rng: &mut Rng, version: Version) -> CString {
+    let adapter = rng.pick(ADAPTERS);
+    CString::new(if rng.chance(3) {
+        "{bad}".into()
+    } else {
+        (adapter.token)(version)
+    })
+    .unwrap()
 }
 
 static MESSAGES: AtomicUsize = AtomicUsize::new(0);
@@ -206,12 +229,7 @@ fn fuzz_fmi2(rng: &mut Rng, steps: usize) {
         component_environment: std::ptr::null_mut(),
     };
     let name = CString::new("fuzz2").unwrap();
-    let g = CString::new(if rng.chance(3) {
-        "{bad}".into()
-    } else {
-        guid()
-    })
-    .unwrap();
+    let g = token(rng, Version::Fmi2);
     let kind = rng.pick(&[0, 1, 1, 2]);
     let c = fmi2Instantiate(
         name.as_ptr(),
@@ -410,12 +428,7 @@ fn fuzz_fmi2(rng: &mut Rng, steps: usize) {
 
 fn fuzz_fmi3(rng: &mut Rng, steps: usize) {
     let name = CString::new("fuzz3").unwrap();
-    let token = CString::new(if rng.chance(3) {
-        "{bad}".into()
-    } else {
-        instantiation_token()
-    })
-    .unwrap();
+    let token = token(rng, Version::Fmi3);
     let c = if rng.chance(40) {
         fmi3InstantiateModelExchange(
             name.as_ptr(),
@@ -649,6 +662,8 @@ fn random_call_sequences_neither_panic_nor_crash_nor_leak() {
     // baseline is taken.
     fuzz_fmi2(&mut rng, 10);
     fuzz_fmi3(&mut rng, 10);
+    // The registry's tokens are computed once, on first use.
+    let _ = registry::find(ADAPTERS, Version::Fmi2, "");
     let baseline = LIVE.load(Ordering::Relaxed);
     for i in 0..sequences {
         if i % 2 == 0 {

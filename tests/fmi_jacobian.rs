@@ -1,7 +1,7 @@
 //! The analytic Jacobian (spec §2) against central finite differences at random states, in
 //! flight and in stick, and the `ModelStructure` dependencies of both FMUs against its sparsity.
 
-use relief_valve::fmi::variables::{Var, row};
+use relief_valve::components::relief_valve::variables::{Var, row};
 use relief_valve::model::jacobian::{
     flight_field_jacobian, stick_field_jacobian, valve_flow_gradient,
 };

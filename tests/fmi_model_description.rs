@@ -1,76 +1,86 @@
-//! The checked-in `modelDescription/modelDescription.xml` and `modelDescription/fmi3/…` are the
-//! ones generated from the Rust variable table (regenerate with
-//! `cargo run --release -p fmu-build -- --update-model-description`).
+//! Every registered FMU's checked-in `modelDescription/<modelIdentifier>/fmi{2,3}/…` is the one
+//! generated from its Rust variable table (regenerate with
+//! `cargo run --release -p fmu-build -- --update-model-description`); tables, units and types
+//! are consistent; guids and tokens are hashes of the descriptions, distinct across FMUs.
 
-use relief_valve::fmi::model_description::{
-    guid, instantiation_token, model_description, model_description_fmi3,
-};
-use relief_valve::fmi::variables::{VARIABLES, Var, index, vr};
+use relief_valve::components::ADAPTERS;
+use relief_valve::components::relief_valve::variables::{Var, index, vr};
+use relief_valve::fmi::model_interface::Version;
+use relief_valve::fmi::registry::Adapter;
 
-#[test]
-fn checked_in_model_description_matches_the_table() {
-    let path = concat!(
+fn checked_in(adapter: &Adapter, version: Version) -> String {
+    let folder = match version {
+        Version::Fmi2 => "fmi2",
+        Version::Fmi3 => "fmi3",
+    };
+    let path = format!(
+        "{}/modelDescription/{}/{folder}/modelDescription.xml",
         env!("CARGO_MANIFEST_DIR"),
-        "/modelDescription/modelDescription.xml"
+        adapter.model_identifier()
     );
-    let checked_in = std::fs::read_to_string(path).expect("modelDescription.xml is checked in");
-    let generated = model_description().expect("generates");
-    assert_eq!(
-        checked_in, generated,
-        "run fmu-build --update-model-description"
-    );
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path} is checked in: {e}"))
 }
 
 #[test]
-fn guid_is_a_hash_of_the_description_and_appears_in_it() {
-    let g = guid();
-    assert_eq!(g.len(), 38);
-    assert!(g.starts_with('{') && g.ends_with('}'));
-    assert_ne!(g, "{00000000-0000-0000-0000-000000000000}");
-    assert!(
-        model_description()
-            .expect("generates")
-            .contains(&format!("guid=\"{g}\""))
-    );
+fn checked_in_model_descriptions_match_the_tables() {
+    for adapter in ADAPTERS {
+        for version in [Version::Fmi2, Version::Fmi3] {
+            let generated = (adapter.model_description)(version).expect("generates");
+            assert_eq!(
+                checked_in(adapter, version),
+                generated,
+                "{} {version:?}: run fmu-build --update-model-description",
+                adapter.model_identifier()
+            );
+        }
+    }
 }
 
 #[test]
-fn every_variable_is_in_the_xml_with_its_value_reference() {
-    let xml = model_description().expect("generates");
-    for v in VARIABLES {
-        let needle = format!("name=\"{}\" valueReference=\"{}\"", v.name, v.vr);
-        assert!(xml.contains(&needle), "{needle}");
+fn every_table_is_consistent_with_its_description() {
+    for adapter in ADAPTERS {
+        assert_eq!((adapter.check)(), Ok(()), "{}", adapter.model_identifier());
+    }
+}
+
+#[test]
+fn identifiers_guids_and_tokens_are_unique_hashes_that_appear_in_the_xml() {
+    let mut seen = Vec::new();
+    for adapter in ADAPTERS {
+        for (version, attribute) in [
+            (Version::Fmi2, "guid"),
+            (Version::Fmi3, "instantiationToken"),
+        ] {
+            let t = (adapter.token)(version);
+            assert_eq!(t.len(), 38);
+            assert!(t.starts_with('{') && t.ends_with('}'));
+            assert_ne!(t, "{00000000-0000-0000-0000-000000000000}");
+            let xml = (adapter.model_description)(version).expect("generates");
+            assert!(xml.contains(&format!("{attribute}=\"{t}\"")));
+            assert!(!seen.contains(&t), "{t} is not unique");
+            seen.push(t);
+        }
+    }
+    let mut ids: Vec<&str> = ADAPTERS.iter().map(|a| a.model_identifier()).collect();
+    ids.sort_unstable();
+    ids.dedup();
+    assert_eq!(ids.len(), ADAPTERS.len(), "model identifiers are unique");
+}
+
+#[test]
+fn every_variable_is_in_both_xmls_with_its_value_reference() {
+    for adapter in ADAPTERS {
+        for version in [Version::Fmi2, Version::Fmi3] {
+            let xml = (adapter.model_description)(version).expect("generates");
+            for v in (adapter.rows)() {
+                let needle = format!("name=\"{}\" valueReference=\"{}\"", v.name, v.vr);
+                assert!(xml.contains(&needle), "{needle}");
+            }
+        }
     }
     assert_eq!(vr(Var::Q), Some(8));
     assert_eq!(index(Var::Time), Some(1));
     assert_eq!(index(Var::Kappa), Some(2));
-}
-
-#[test]
-fn checked_in_fmi3_model_description_matches_the_table() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/modelDescription/fmi3/modelDescription.xml"
-    );
-    let checked_in =
-        std::fs::read_to_string(path).expect("fmi3/modelDescription.xml is checked in");
-    assert_eq!(
-        checked_in,
-        model_description_fmi3().expect("generates"),
-        "run fmu-build --update-model-description"
-    );
-}
-
-#[test]
-fn the_instantiation_token_is_a_hash_of_the_fmi3_description_and_differs_from_the_guid() {
-    let t = instantiation_token();
-    assert_eq!(t.len(), 38);
-    assert_ne!(t, guid());
-    let xml = model_description_fmi3().expect("generates");
-    assert!(xml.contains(&format!("instantiationToken=\"{t}\"")));
-    assert!(xml.contains("fmiVersion=\"3.0\""));
-    for v in VARIABLES {
-        let needle = format!("name=\"{}\" valueReference=\"{}\"", v.name, v.vr);
-        assert!(xml.contains(&needle), "{needle}");
-    }
+    let fmi3 = (ADAPTERS[0].model_description)(Version::Fmi3).expect("generates");
+    assert!(fmi3.contains("fmiVersion=\"3.0\""));
 }

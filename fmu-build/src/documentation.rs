@@ -1,8 +1,8 @@
-//! `documentation/index.html` of the FMU: the equations, the variables (from the table), the
-//! chatter bypass, and how to use the FMU.
+//! `documentation/index.html` of each FMU: the variables (from the table) and the description;
+//! for the thesis FMU also the equations, the chatter bypass, and how to use it.
 
-use relief_valve::fmi::model_description::{STEP_SIZE, STOP_TIME, number};
-use relief_valve::fmi::variables::VARIABLES;
+use relief_valve::fmi::model_description::number;
+use relief_valve::fmi::registry::Adapter;
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -10,20 +10,66 @@ fn escape(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
-pub fn index_html() -> String {
+/// The variable table as HTML rows.
+fn variable_rows(adapter: &Adapter) -> String {
     let mut rows = String::new();
-    for v in VARIABLES {
+    for v in (adapter.rows)() {
         rows.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(v.name),
             v.vr,
-            v.ty.name(),
+            v.declared_type.unwrap_or(v.ty.name()),
             v.causality.name(),
             v.variability.name(),
             v.start.map(number).unwrap_or_default(),
+            escape(v.unit.unwrap_or("")),
             escape(v.description)
         ));
     }
+    format!(
+        "<table><tr><th>name</th><th>value reference</th><th>type</th><th>causality</th><th>variability</th><th>start</th><th>unit</th><th>description</th></tr>\n{rows}</table>"
+    )
+}
+
+/// The page of an FMU: the thesis FMU's own, or the generic one.
+pub fn index_html(adapter: &Adapter) -> String {
+    if adapter.model_identifier() == crate::reference::IDENTIFIER {
+        thesis_html(adapter)
+    } else {
+        generic_html(adapter)
+    }
+}
+
+fn generic_html(adapter: &Adapter) -> String {
+    let d = (adapter.description)();
+    let e = d.default_experiment;
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{id} FMU</title>
+<style>body{{font-family:sans-serif;max-width:60em;margin:auto}} td,th{{border:1px solid #ccc;padding:2px 6px}} table{{border-collapse:collapse}}</style>
+</head><body>
+<h1>{name} (FMI 2.0 and FMI 3.0)</h1>
+<p>{description}</p>
+<h2>Variables</h2>
+{rows}
+<p>Default experiment: {start} → {stop}, step {step}, tolerance {tol}. Units are SI (kg, m, s);
+importers may show the display units (bar, mm, l/min).</p>
+</body></html>
+"#,
+        id = escape(d.model_identifier),
+        name = escape(d.model_name),
+        description = escape(d.description),
+        rows = variable_rows(adapter),
+        start = number(e.start_time),
+        stop = number(e.stop_time),
+        step = number(e.step_size),
+        tol = number(e.tolerance),
+    )
+}
+
+fn thesis_html(adapter: &Adapter) -> String {
+    let rows = variable_rows(adapter);
+    let experiment = (adapter.description)().default_experiment;
     format!(
         r#"<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>ReliefValve FMU</title>
@@ -49,8 +95,7 @@ chatter). At each impact the bypass map <i>Q</i> predicts the end of the sequenc
 prediction changes by less than <code>bypass_tolerance</code> between <i>a(y)</i> and <i>a(Q(y))</i>, the
 plug enters stick at once (state (0, 0, y3)), which equals the prediction to the order of the map.</p>
 <h2>Variables</h2>
-<table><tr><th>name</th><th>value reference</th><th>type</th><th>causality</th><th>variability</th><th>start</th><th>description</th></tr>
-{rows}</table>
+{rows}
 <p>The pressure start value follows <code>delta</code> unless it is set (the default start is the
 release state (0, 0, δ)). Parameters are <i>fixed</i>: set them before leaving initialization mode.
 The same value references serve both FMI versions (they are unique across all variables).</p>
@@ -80,7 +125,7 @@ in <code>extra/reference/</code>.</li>
 </ul>
 </body></html>
 "#,
-        stop = number(STOP_TIME),
-        step = number(STEP_SIZE),
+        stop = number(experiment.stop_time),
+        step = number(experiment.step_size),
     )
 }

@@ -2,9 +2,8 @@
 //! piece (sampled on a grid), or cut into communication steps as a master does, with the pump
 //! flow `q` held constant over each step (as fmpy applies inputs).
 
-use relief_valve::fmi::model_description::{STEP_SIZE, STOP_TIME};
-use relief_valve::fmi::valve::sim_options;
-use relief_valve::fmi::variables::{Var, row};
+use relief_valve::components::relief_valve::sim_options;
+use relief_valve::components::relief_valve::variables::{DESCRIPTION, Var, start};
 use relief_valve::model::{ReliefValve, State, ValveParams, flight};
 use relief_valve::sim::{Event, Mode, Observer, Simulator};
 
@@ -53,9 +52,8 @@ pub struct Run {
     pub schedule: Vec<(f64, f64)>,
 }
 
-fn start_value(key: Var) -> f64 {
-    row(key).and_then(|v| v.start).unwrap_or(0.0)
-}
+/// The model identifier of the FMU these runs are the reference of.
+pub const IDENTIFIER: &str = DESCRIPTION.model_identifier;
 
 impl Default for Run {
     /// The FMU's default experiment with its start values.
@@ -64,10 +62,10 @@ impl Default for Run {
         Self {
             start: State::<3>::new(0.0, 0.0, params.delta),
             params,
-            rtol: start_value(Var::Rtol),
-            atol: start_value(Var::Atol),
-            t_end: STOP_TIME,
-            dt: STEP_SIZE,
+            rtol: start(Var::Rtol),
+            atol: start(Var::Atol),
+            t_end: DESCRIPTION.default_experiment.stop_time,
+            dt: DESCRIPTION.default_experiment.step_size,
             cut: false,
             schedule: Vec::new(),
         }

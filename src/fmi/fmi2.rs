@@ -6,14 +6,14 @@
 // FMI standard; each is checked for null before use, which is all a C ABI can check.
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
-use std::collections::HashSet;
 use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::panic::catch_unwind;
 
-use super::abi::{self, Component, Model, out, run, slice, slice_mut, string, unsupported};
-use super::instance::{Fault, Instance, Status};
+use super::abi::{self, out, run, slice, slice_mut, string, unsupported};
+use super::instance::{Fault, Status};
 use super::logging::{Callback, Category, Logger, LoggerFn};
 use super::model_interface::{Kind, Version};
+use super::registry;
 use super::state_machine::Function;
 
 pub type Fmi2Component = *mut c_void;
@@ -66,7 +66,7 @@ pub extern "C" fn fmi2SetDebugLogging(
     n_categories: usize,
     categories: *const Fmi2String,
 ) -> Fmi2Status {
-    run(c, Function::SetDebugLogging, |inst, _| {
+    run(c, Function::SetDebugLogging, |inst| {
         let ptrs = slice(categories, n_categories, "categories")?;
         let mut names = Vec::with_capacity(ptrs.len());
         for &p in ptrs {
@@ -124,12 +124,17 @@ pub extern "C" fn fmi2Instantiate(
         let Some(guid) = string(fmu_guid) else {
             return refuse("fmuGUID is a null pointer or not UTF-8");
         };
-        match Instance::<Model>::new(Version::Fmi2, kind, guid, logger) {
-            Ok(instance) => Box::into_raw(Box::new(Component {
-                instance,
-                fmu_states: HashSet::new(),
-            })) as Fmi2Component,
-            Err(_) => std::ptr::null_mut(),
+        let adapters = crate::components::ADAPTERS;
+        match registry::instantiate(
+            adapters,
+            Version::Fmi2,
+            kind,
+            guid,
+            logger,
+            "fmi2Instantiate",
+        ) {
+            Some(handle) => abi::into_pointer(handle),
+            None => std::ptr::null_mut(),
         }
     });
     result.unwrap_or(std::ptr::null_mut())
@@ -137,13 +142,7 @@ pub extern "C" fn fmi2Instantiate(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
-    if c.is_null() {
-        return;
-    }
-    let _ = catch_unwind(|| {
-        // SAFETY: a component from fmi2Instantiate, freed once (the standard's contract).
-        drop(unsafe { Box::from_raw(c as *mut Component) });
-    });
+    abi::free(c);
 }
 
 // Enter and exit initialization mode, terminate and reset.
@@ -157,7 +156,7 @@ pub extern "C" fn fmi2SetupExperiment(
     stop_time_defined: Fmi2Boolean,
     stop_time: f64,
 ) -> Fmi2Status {
-    run(c, Function::SetupExperiment, |inst, _| {
+    run(c, Function::SetupExperiment, |inst| {
         let tol = (tolerance_defined != FMI2_FALSE).then_some(tolerance);
         let stop = (stop_time_defined != FMI2_FALSE).then_some(stop_time);
         inst.setup_experiment(tol, start_time, stop)
@@ -166,26 +165,26 @@ pub extern "C" fn fmi2SetupExperiment(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    run(c, Function::EnterInitializationMode, |inst, _| {
+    run(c, Function::EnterInitializationMode, |inst| {
         inst.enter_initialization_mode()
     })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    run(c, Function::ExitInitializationMode, |inst, _| {
+    run(c, Function::ExitInitializationMode, |inst| {
         inst.exit_initialization_mode()
     })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
-    run(c, Function::Terminate, |inst, _| inst.terminate())
+    run(c, Function::Terminate, |inst| inst.terminate())
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
-    run(c, Function::Reset, |inst, _| inst.reset())
+    run(c, Function::Reset, |inst| inst.reset())
 }
 
 // Getting and setting variable values.
@@ -197,7 +196,7 @@ pub extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut f64,
 ) -> Fmi2Status {
-    run(c, Function::GetReal, |inst, _| {
+    run(c, Function::GetReal, |inst| {
         inst.get_real(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?)
     })
 }
@@ -209,7 +208,7 @@ pub extern "C" fn fmi2GetInteger(
     nvr: usize,
     value: *mut c_int,
 ) -> Fmi2Status {
-    run(c, Function::GetInteger, |inst, _| {
+    run(c, Function::GetInteger, |inst| {
         inst.get_integer(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?)
     })
 }
@@ -221,7 +220,7 @@ pub extern "C" fn fmi2GetBoolean(
     nvr: usize,
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
-    run(c, Function::GetBoolean, |inst, _| {
+    run(c, Function::GetBoolean, |inst| {
         slice_mut(value, nvr, "value")?;
         inst.no_variables_of("Boolean", slice(vr, nvr, "vr")?)
     })
@@ -234,7 +233,7 @@ pub extern "C" fn fmi2GetString(
     nvr: usize,
     value: *mut Fmi2String,
 ) -> Fmi2Status {
-    run(c, Function::GetString, |inst, _| {
+    run(c, Function::GetString, |inst| {
         slice_mut(value, nvr, "value")?;
         inst.no_variables_of("String", slice(vr, nvr, "vr")?)
     })
@@ -247,7 +246,7 @@ pub extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const f64,
 ) -> Fmi2Status {
-    run(c, Function::SetReal, |inst, _| {
+    run(c, Function::SetReal, |inst| {
         inst.set_real(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?)
     })
 }
@@ -259,7 +258,7 @@ pub extern "C" fn fmi2SetInteger(
     nvr: usize,
     value: *const c_int,
 ) -> Fmi2Status {
-    run(c, Function::SetInteger, |inst, _| {
+    run(c, Function::SetInteger, |inst| {
         inst.set_integer(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?)
     })
 }
@@ -271,7 +270,7 @@ pub extern "C" fn fmi2SetBoolean(
     nvr: usize,
     value: *const Fmi2Boolean,
 ) -> Fmi2Status {
-    run(c, Function::SetBoolean, |inst, _| {
+    run(c, Function::SetBoolean, |inst| {
         slice(value, nvr, "value")?;
         inst.no_variables_of("Boolean", slice(vr, nvr, "vr")?)
     })
@@ -284,7 +283,7 @@ pub extern "C" fn fmi2SetString(
     nvr: usize,
     value: *const Fmi2String,
 ) -> Fmi2Status {
-    run(c, Function::SetString, |inst, _| {
+    run(c, Function::SetString, |inst| {
         slice(value, nvr, "value")?;
         inst.no_variables_of("String", slice(vr, nvr, "vr")?)
     })
@@ -294,23 +293,17 @@ pub extern "C" fn fmi2SetString(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    run(c, Function::GetFmuState, |inst, states| {
-        abi::get_state(inst, states, state)
-    })
+    run(c, Function::GetFmuState, |inst| inst.get_state(state))
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
-    run(c, Function::SetFmuState, |inst, states| {
-        abi::set_state(inst, states, state)
-    })
+    run(c, Function::SetFmuState, |inst| inst.set_state(state))
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    run(c, Function::FreeFmuState, |_, states| {
-        abi::free_state(states, state)
-    })
+    run(c, Function::FreeFmuState, |inst| inst.free_state(state))
 }
 
 #[unsafe(no_mangle)]
@@ -319,8 +312,8 @@ pub extern "C" fn fmi2SerializedFMUstateSize(
     state: Fmi2FmuState,
     size: *mut usize,
 ) -> Fmi2Status {
-    run(c, Function::SerializedFmuStateSize, |inst, states| {
-        abi::serialized_size(inst, states, state, size)
+    run(c, Function::SerializedFmuStateSize, |inst| {
+        inst.serialized_size(state, size)
     })
 }
 
@@ -331,9 +324,9 @@ pub extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut c_char,
     size: usize,
 ) -> Fmi2Status {
-    run(c, Function::SerializeFmuState, |inst, states| {
+    run(c, Function::SerializeFmuState, |inst| {
         let api = "fmi2SerializedFMUstateSize";
-        abi::serialize_state(inst, states, state, bytes as *mut u8, size, api)
+        inst.serialize_state(state, bytes as *mut u8, size, api)
     })
 }
 
@@ -344,8 +337,8 @@ pub extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
-    run(c, Function::DeSerializeFmuState, |inst, states| {
-        abi::deserialize_state(inst, states, bytes as *const u8, size, state)
+    run(c, Function::DeSerializeFmuState, |inst| {
+        inst.deserialize_state(bytes as *const u8, size, state)
     })
 }
 
@@ -361,7 +354,7 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
     dv_known: *const f64,
     dv_unknown: *mut f64,
 ) -> Fmi2Status {
-    run(c, Function::GetDirectionalDerivative, |inst, _| {
+    run(c, Function::GetDirectionalDerivative, |inst| {
         inst.directional_derivative(
             slice(v_unknown_ref, n_unknown, "vUnknown_ref")?,
             slice(v_known_ref, n_known, "vKnown_ref")?,
@@ -375,9 +368,7 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
-    run(c, Function::EnterEventMode, |inst, _| {
-        inst.enter_event_mode()
-    })
+    run(c, Function::EnterEventMode, |inst| inst.enter_event_mode())
 }
 
 #[unsafe(no_mangle)]
@@ -385,7 +376,7 @@ pub extern "C" fn fmi2NewDiscreteStates(
     c: Fmi2Component,
     event_info: *mut EventInfo,
 ) -> Fmi2Status {
-    run(c, Function::NewDiscreteStates, |inst, _| {
+    run(c, Function::NewDiscreteStates, |inst| {
         let info = out(event_info, "fmi2EventInfo")?;
         let e = inst.new_discrete_states()?;
         let b = |x: bool| if x { FMI2_TRUE } else { FMI2_FALSE };
@@ -403,7 +394,7 @@ pub extern "C" fn fmi2NewDiscreteStates(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2Status {
-    run(c, Function::EnterContinuousTimeMode, |inst, _| {
+    run(c, Function::EnterContinuousTimeMode, |inst| {
         inst.enter_continuous_time_mode()
     })
 }
@@ -415,7 +406,7 @@ pub extern "C" fn fmi2CompletedIntegratorStep(
     enter_event_mode: *mut Fmi2Boolean,
     terminate_simulation: *mut Fmi2Boolean,
 ) -> Fmi2Status {
-    run(c, Function::CompletedIntegratorStep, |_, _| {
+    run(c, Function::CompletedIntegratorStep, |_| {
         let enter = out(enter_event_mode, "enterEventMode")?;
         let terminate = out(terminate_simulation, "terminateSimulation")?;
         *enter = FMI2_FALSE;
@@ -426,7 +417,7 @@ pub extern "C" fn fmi2CompletedIntegratorStep(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetTime(c: Fmi2Component, time: f64) -> Fmi2Status {
-    run(c, Function::SetTime, |inst, _| inst.set_time(time))
+    run(c, Function::SetTime, |inst| inst.set_time(time))
 }
 
 #[unsafe(no_mangle)]
@@ -435,7 +426,7 @@ pub extern "C" fn fmi2SetContinuousStates(
     x: *const f64,
     nx: usize,
 ) -> Fmi2Status {
-    run(c, Function::SetContinuousStates, |inst, _| {
+    run(c, Function::SetContinuousStates, |inst| {
         inst.set_continuous_states(slice(x, nx, "x")?)
     })
 }
@@ -446,7 +437,7 @@ pub extern "C" fn fmi2GetDerivatives(
     derivatives: *mut f64,
     nx: usize,
 ) -> Fmi2Status {
-    run(c, Function::GetDerivatives, |inst, _| {
+    run(c, Function::GetDerivatives, |inst| {
         inst.derivatives(slice_mut(derivatives, nx, "derivatives")?)
     })
 }
@@ -457,14 +448,14 @@ pub extern "C" fn fmi2GetEventIndicators(
     indicators: *mut f64,
     ni: usize,
 ) -> Fmi2Status {
-    run(c, Function::GetEventIndicators, |inst, _| {
+    run(c, Function::GetEventIndicators, |inst| {
         inst.event_indicators(slice_mut(indicators, ni, "eventIndicators")?)
     })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetContinuousStates(c: Fmi2Component, x: *mut f64, nx: usize) -> Fmi2Status {
-    run(c, Function::GetContinuousStates, |inst, _| {
+    run(c, Function::GetContinuousStates, |inst| {
         inst.continuous_states(slice_mut(x, nx, "x")?)
     })
 }
@@ -475,7 +466,7 @@ pub extern "C" fn fmi2GetNominalsOfContinuousStates(
     x_nominal: *mut f64,
     nx: usize,
 ) -> Fmi2Status {
-    run(c, Function::GetNominalsOfContinuousStates, |inst, _| {
+    run(c, Function::GetNominalsOfContinuousStates, |inst| {
         inst.nominals(slice_mut(x_nominal, nx, "x_nominal")?)
     })
 }
@@ -490,7 +481,7 @@ pub extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const c_int,
     _value: *const f64,
 ) -> Fmi2Status {
-    run(c, Function::SetRealInputDerivatives, |_, _| {
+    run(c, Function::SetRealInputDerivatives, |_| {
         unsupported("input derivatives are not supported (canInterpolateInputs is false)")
     })
 }
@@ -503,7 +494,7 @@ pub extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const c_int,
     _value: *mut f64,
 ) -> Fmi2Status {
-    run(c, Function::GetRealOutputDerivatives, |_, _| {
+    run(c, Function::GetRealOutputDerivatives, |_| {
         unsupported("output derivatives are not provided (maxOutputDerivativeOrder is 0)")
     })
 }
@@ -515,14 +506,14 @@ pub extern "C" fn fmi2DoStep(
     communication_step_size: f64,
     _no_set_fmu_state_prior_to_current_point: Fmi2Boolean,
 ) -> Fmi2Status {
-    run(c, Function::DoStep, |inst, _| {
+    run(c, Function::DoStep, |inst| {
         inst.do_step(current_communication_point, communication_step_size)
     })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
-    run(c, Function::CancelStep, |_, _| {
+    run(c, Function::CancelStep, |_| {
         unsupported("steps are synchronous: there is nothing to cancel")
     })
 }
@@ -536,7 +527,7 @@ pub extern "C" fn fmi2GetStatus(
     _kind: c_int,
     value: *mut Fmi2Status,
 ) -> Fmi2Status {
-    run(c, Function::GetStatus, |_, _| {
+    run(c, Function::GetStatus, |_| {
         out(value, "value")?;
         unsupported("fmi2GetStatus: steps are synchronous, there is no pending status")
     })
@@ -544,7 +535,7 @@ pub extern "C" fn fmi2GetStatus(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut f64) -> Fmi2Status {
-    run(c, Function::GetRealStatus, |inst, _| {
+    run(c, Function::GetRealStatus, |inst| {
         let value = out(value, "value")?;
         if kind != FMI2_LAST_SUCCESSFUL_TIME {
             return unsupported("fmi2GetRealStatus: only fmi2LastSuccessfulTime is available");
@@ -560,7 +551,7 @@ pub extern "C" fn fmi2GetIntegerStatus(
     _kind: c_int,
     value: *mut c_int,
 ) -> Fmi2Status {
-    run(c, Function::GetIntegerStatus, |_, _| {
+    run(c, Function::GetIntegerStatus, |_| {
         out(value, "value")?;
         unsupported("fmi2GetIntegerStatus: no integer status is defined")
     })
@@ -572,7 +563,7 @@ pub extern "C" fn fmi2GetBooleanStatus(
     kind: c_int,
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
-    run(c, Function::GetBooleanStatus, |_, _| {
+    run(c, Function::GetBooleanStatus, |_| {
         let value = out(value, "value")?;
         if kind != FMI2_TERMINATED {
             return unsupported("fmi2GetBooleanStatus: only fmi2Terminated is available");
@@ -588,7 +579,7 @@ pub extern "C" fn fmi2GetStringStatus(
     _kind: c_int,
     value: *mut Fmi2String,
 ) -> Fmi2Status {
-    run(c, Function::GetStringStatus, |_, _| {
+    run(c, Function::GetStringStatus, |_| {
         out(value, "value")?;
         unsupported("fmi2GetStringStatus: steps are synchronous, there is no pending status")
     })

@@ -16,10 +16,11 @@
 use std::ffi::{c_char, c_int, c_void};
 use std::panic::catch_unwind;
 
-use super::abi::{self, Component, Model, out, run, slice, slice_mut, string, unsupported};
-use super::instance::{Fault, Instance, Status};
+use super::abi::{self, out, run, slice, slice_mut, string, unsupported};
+use super::instance::{Fault, Status};
 use super::logging::{Callback, Category, Logger, Logger3Fn};
-use super::model_interface::{FmiModel, Kind, Version};
+use super::model_interface::{Kind, Version};
+use super::registry;
 use super::state_machine::Function3 as F;
 
 pub type Fmi3Instance = *mut c_void;
@@ -92,7 +93,7 @@ pub extern "C" fn fmi3SetDebugLogging(
     n_categories: usize,
     categories: *const Fmi3String,
 ) -> Fmi3Status {
-    run(instance, F::SetDebugLogging, |inst, _| {
+    run(instance, F::SetDebugLogging, |inst| {
         let ptrs = slice(categories, n_categories, "categories")?;
         let mut names = Vec::with_capacity(ptrs.len());
         for &p in ptrs {
@@ -140,15 +141,13 @@ fn instantiate(
         let Some(token) = string(token) else {
             return refuse("instantiationToken is a null pointer or not UTF-8");
         };
-        match Instance::<Model>::new(Version::Fmi3, kind, token, logger) {
-            Ok(mut instance) => {
-                instance.set_cosimulation_options(options.0, options.1);
-                Box::into_raw(Box::new(Component {
-                    instance,
-                    fmu_states: Default::default(),
-                })) as Fmi3Instance
+        let adapters = crate::components::ADAPTERS;
+        match registry::instantiate(adapters, Version::Fmi3, kind, token, logger, function) {
+            Some(mut handle) => {
+                handle.set_cosimulation_options(options.0, options.1);
+                abi::into_pointer(handle)
             }
-            Err(_) => std::ptr::null_mut(),
+            None => std::ptr::null_mut(),
         }
     });
     result.unwrap_or(std::ptr::null_mut())
@@ -236,13 +235,7 @@ pub extern "C" fn fmi3InstantiateScheduledExecution(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3FreeInstance(instance: Fmi3Instance) {
-    if instance.is_null() {
-        return;
-    }
-    let _ = catch_unwind(|| {
-        // SAFETY: an instance from fmi3Instantiate…, freed once (the standard's contract).
-        drop(unsafe { Box::from_raw(instance as *mut Component) });
-    });
+    abi::free(instance);
 }
 
 // Enter and exit initialization mode, enter event mode, terminate and reset.
@@ -256,7 +249,7 @@ pub extern "C" fn fmi3EnterInitializationMode(
     stop_time_defined: Fmi3Boolean,
     stop_time: f64,
 ) -> Fmi3Status {
-    run(instance, F::EnterInitializationMode, |inst, _| {
+    run(instance, F::EnterInitializationMode, |inst| {
         let tol = (tolerance_defined != FALSE).then_some(tolerance);
         let stop = (stop_time_defined != FALSE).then_some(stop_time);
         inst.setup_experiment(tol, start_time, stop)?;
@@ -266,26 +259,24 @@ pub extern "C" fn fmi3EnterInitializationMode(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3ExitInitializationMode(instance: Fmi3Instance) -> Fmi3Status {
-    run(instance, F::ExitInitializationMode, |inst, _| {
+    run(instance, F::ExitInitializationMode, |inst| {
         inst.exit_initialization_mode()
     })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3EnterEventMode(instance: Fmi3Instance) -> Fmi3Status {
-    run(instance, F::EnterEventMode, |inst, _| {
-        inst.enter_event_mode()
-    })
+    run(instance, F::EnterEventMode, |inst| inst.enter_event_mode())
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3Terminate(instance: Fmi3Instance) -> Fmi3Status {
-    run(instance, F::Terminate, |inst, _| inst.terminate())
+    run(instance, F::Terminate, |inst| inst.terminate())
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3Reset(instance: Fmi3Instance) -> Fmi3Status {
-    run(instance, F::Reset, |inst, _| inst.reset())
+    run(instance, F::Reset, |inst| inst.reset())
 }
 
 // Getting and setting variable values.
@@ -298,7 +289,7 @@ pub extern "C" fn fmi3GetFloat64(
     values: *mut f64,
     n_values: usize,
 ) -> Fmi3Status {
-    run(instance, F::GetFloat64, |inst, _| {
+    run(instance, F::GetFloat64, |inst| {
         same_count(n_value_references, n_values)?;
         inst.get_real(
             slice(value_references, n_value_references, "valueReferences")?,
@@ -315,11 +306,46 @@ pub extern "C" fn fmi3GetInt32(
     values: *mut i32,
     n_values: usize,
 ) -> Fmi3Status {
-    run(instance, F::GetInt32, |inst, _| {
+    run(instance, F::GetInt32, |inst| {
         same_count(n_value_references, n_values)?;
         inst.get_integer(
             slice(value_references, n_value_references, "valueReferences")?,
             slice_mut(values, n_values, "values")?,
+        )
+    })
+}
+
+/// Int64 serves the enumerations (FMI 3.0 accesses them as Int64).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetInt64(
+    instance: Fmi3Instance,
+    value_references: *const Fmi3ValueReference,
+    n_value_references: usize,
+    values: *mut i64,
+    n_values: usize,
+) -> Fmi3Status {
+    run(instance, F::GetOther("fmi3GetInt64"), |inst| {
+        same_count(n_value_references, n_values)?;
+        inst.get_enumeration(
+            slice(value_references, n_value_references, "valueReferences")?,
+            slice_mut(values, n_values, "values")?,
+        )
+    })
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetInt64(
+    instance: Fmi3Instance,
+    value_references: *const Fmi3ValueReference,
+    n_value_references: usize,
+    values: *const i64,
+    n_values: usize,
+) -> Fmi3Status {
+    run(instance, F::SetOther("fmi3SetInt64"), |inst| {
+        same_count(n_value_references, n_values)?;
+        inst.set_enumeration(
+            slice(value_references, n_value_references, "valueReferences")?,
+            slice(values, n_values, "values")?,
         )
     })
 }
@@ -332,7 +358,7 @@ pub extern "C" fn fmi3SetFloat64(
     values: *const f64,
     n_values: usize,
 ) -> Fmi3Status {
-    run(instance, F::SetFloat64, |inst, _| {
+    run(instance, F::SetFloat64, |inst| {
         same_count(n_value_references, n_values)?;
         inst.set_real(
             slice(value_references, n_value_references, "valueReferences")?,
@@ -349,7 +375,7 @@ pub extern "C" fn fmi3SetInt32(
     values: *const i32,
     n_values: usize,
 ) -> Fmi3Status {
-    run(instance, F::SetInt32, |inst, _| {
+    run(instance, F::SetInt32, |inst| {
         same_count(n_value_references, n_values)?;
         inst.set_integer(
             slice(value_references, n_value_references, "valueReferences")?,
@@ -369,7 +395,7 @@ macro_rules! no_variables {
             values: *mut $t,
             n_values: usize,
         ) -> Fmi3Status {
-            run(instance, F::GetOther(stringify!($get)), |_, _| {
+            run(instance, F::GetOther(stringify!($get)), |_| {
                 let vrs = slice(value_references, n_value_references, "valueReferences")?;
                 slice_mut(values, n_values, "values")?;
                 none_of($ty_name, vrs, n_values)
@@ -384,7 +410,7 @@ macro_rules! no_variables {
             values: *const $t,
             n_values: usize,
         ) -> Fmi3Status {
-            run(instance, F::SetOther(stringify!($set)), |_, _| {
+            run(instance, F::SetOther(stringify!($set)), |_| {
                 let vrs = slice(value_references, n_value_references, "valueReferences")?;
                 slice(values, n_values, "values")?;
                 none_of($ty_name, vrs, n_values)
@@ -399,7 +425,6 @@ no_variables!(fmi3GetUInt8, fmi3SetUInt8, u8, "UInt8");
 no_variables!(fmi3GetInt16, fmi3SetInt16, i16, "Int16");
 no_variables!(fmi3GetUInt16, fmi3SetUInt16, u16, "UInt16");
 no_variables!(fmi3GetUInt32, fmi3SetUInt32, u32, "UInt32");
-no_variables!(fmi3GetInt64, fmi3SetInt64, i64, "Int64");
 no_variables!(fmi3GetUInt64, fmi3SetUInt64, u64, "UInt64");
 no_variables!(fmi3GetBoolean, fmi3SetBoolean, Fmi3Boolean, "Boolean");
 no_variables!(fmi3GetString, fmi3SetString, Fmi3String, "String");
@@ -413,7 +438,7 @@ pub extern "C" fn fmi3GetBinary(
     values: *mut Fmi3Binary,
     n_values: usize,
 ) -> Fmi3Status {
-    run(instance, F::GetOther("fmi3GetBinary"), |_, _| {
+    run(instance, F::GetOther("fmi3GetBinary"), |_| {
         let vrs = slice(value_references, n_value_references, "valueReferences")?;
         slice_mut(value_sizes, n_values, "valueSizes")?;
         slice_mut(values, n_values, "values")?;
@@ -430,7 +455,7 @@ pub extern "C" fn fmi3SetBinary(
     values: *const Fmi3Binary,
     n_values: usize,
 ) -> Fmi3Status {
-    run(instance, F::SetOther("fmi3SetBinary"), |_, _| {
+    run(instance, F::SetOther("fmi3SetBinary"), |_| {
         let vrs = slice(value_references, n_value_references, "valueReferences")?;
         slice(value_sizes, n_values, "valueSizes")?;
         slice(values, n_values, "values")?;
@@ -445,7 +470,7 @@ pub extern "C" fn fmi3GetClock(
     _n_value_references: usize,
     _values: *mut Fmi3Clock,
 ) -> Fmi3Status {
-    run(instance, F::Clock("fmi3GetClock"), |_, _| {
+    run(instance, F::Clock("fmi3GetClock"), |_| {
         unsupported("this FMU has no clocks")
     })
 }
@@ -457,7 +482,7 @@ pub extern "C" fn fmi3SetClock(
     _n_value_references: usize,
     _values: *const Fmi3Clock,
 ) -> Fmi3Status {
-    run(instance, F::Clock("fmi3SetClock"), |_, _| {
+    run(instance, F::Clock("fmi3SetClock"), |_| {
         unsupported("this FMU has no clocks")
     })
 }
@@ -470,7 +495,7 @@ pub extern "C" fn fmi3GetNumberOfVariableDependencies(
     value_reference: Fmi3ValueReference,
     n_dependencies: *mut usize,
 ) -> Fmi3Status {
-    run(instance, F::GetNumberOfVariableDependencies, |inst, _| {
+    run(instance, F::GetNumberOfVariableDependencies, |inst| {
         let n = out(n_dependencies, "nDependencies")?;
         *n = inst.dependencies(value_reference)?.len();
         Ok(Status::Ok)
@@ -490,7 +515,7 @@ pub extern "C" fn fmi3GetVariableDependencies(
     dependency_kinds: *mut c_int,
     n_dependencies: usize,
 ) -> Fmi3Status {
-    run(instance, F::GetVariableDependencies, |inst, _| {
+    run(instance, F::GetVariableDependencies, |inst| {
         let deps = inst.dependencies(dependent)?;
         if n_dependencies != deps.len() {
             return Err(Fault::refuse(format!(
@@ -524,16 +549,12 @@ pub extern "C" fn fmi3GetFMUState(
     instance: Fmi3Instance,
     fmu_state: *mut Fmi3FmuState,
 ) -> Fmi3Status {
-    run(instance, F::GetFmuState, |inst, states| {
-        abi::get_state(inst, states, fmu_state)
-    })
+    run(instance, F::GetFmuState, |inst| inst.get_state(fmu_state))
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3SetFMUState(instance: Fmi3Instance, fmu_state: Fmi3FmuState) -> Fmi3Status {
-    run(instance, F::SetFmuState, |inst, states| {
-        abi::set_state(inst, states, fmu_state)
-    })
+    run(instance, F::SetFmuState, |inst| inst.set_state(fmu_state))
 }
 
 #[unsafe(no_mangle)]
@@ -541,9 +562,7 @@ pub extern "C" fn fmi3FreeFMUState(
     instance: Fmi3Instance,
     fmu_state: *mut Fmi3FmuState,
 ) -> Fmi3Status {
-    run(instance, F::FreeFmuState, |_, states| {
-        abi::free_state(states, fmu_state)
-    })
+    run(instance, F::FreeFmuState, |inst| inst.free_state(fmu_state))
 }
 
 #[unsafe(no_mangle)]
@@ -552,8 +571,8 @@ pub extern "C" fn fmi3SerializedFMUStateSize(
     fmu_state: Fmi3FmuState,
     size: *mut usize,
 ) -> Fmi3Status {
-    run(instance, F::SerializedFmuStateSize, |inst, states| {
-        abi::serialized_size(inst, states, fmu_state, size)
+    run(instance, F::SerializedFmuStateSize, |inst| {
+        inst.serialized_size(fmu_state, size)
     })
 }
 
@@ -564,9 +583,9 @@ pub extern "C" fn fmi3SerializeFMUState(
     serialized_state: *mut Fmi3Byte,
     size: usize,
 ) -> Fmi3Status {
-    run(instance, F::SerializeFmuState, |inst, states| {
+    run(instance, F::SerializeFmuState, |inst| {
         let api = "fmi3SerializedFMUStateSize";
-        abi::serialize_state(inst, states, fmu_state, serialized_state, size, api)
+        inst.serialize_state(fmu_state, serialized_state, size, api)
     })
 }
 
@@ -577,8 +596,8 @@ pub extern "C" fn fmi3DeserializeFMUState(
     size: usize,
     fmu_state: *mut Fmi3FmuState,
 ) -> Fmi3Status {
-    run(instance, F::DeserializeFmuState, |inst, states| {
-        abi::deserialize_state(inst, states, serialized_state, size, fmu_state)
+    run(instance, F::DeserializeFmuState, |inst| {
+        inst.deserialize_state(serialized_state, size, fmu_state)
     })
 }
 
@@ -596,7 +615,7 @@ pub extern "C" fn fmi3GetDirectionalDerivative(
     sensitivity: *mut f64,
     n_sensitivity: usize,
 ) -> Fmi3Status {
-    run(instance, F::GetDirectionalDerivative, |inst, _| {
+    run(instance, F::GetDirectionalDerivative, |inst| {
         if n_seed != n_knowns || n_sensitivity != n_unknowns {
             return Err(Fault::refuse(format!(
                 "nSeed = {n_seed} and nSensitivity = {n_sensitivity} must equal nKnowns = {n_knowns} and nUnknowns = {n_unknowns} (all variables are scalars)"
@@ -623,7 +642,7 @@ pub extern "C" fn fmi3GetAdjointDerivative(
     _sensitivity: *mut f64,
     _n_sensitivity: usize,
 ) -> Fmi3Status {
-    run(instance, F::GetAdjointDerivative, |_, _| {
+    run(instance, F::GetAdjointDerivative, |_| {
         unsupported("adjoint derivatives are not provided (providesAdjointDerivatives is false)")
     })
 }
@@ -632,14 +651,14 @@ pub extern "C" fn fmi3GetAdjointDerivative(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3EnterConfigurationMode(instance: Fmi3Instance) -> Fmi3Status {
-    run(instance, F::EnterConfigurationMode, |_, _| {
+    run(instance, F::EnterConfigurationMode, |_| {
         unsupported("this FMU has no structural parameters: there is no Configuration Mode")
     })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3ExitConfigurationMode(instance: Fmi3Instance) -> Fmi3Status {
-    run(instance, F::ExitConfigurationMode, |_, _| {
+    run(instance, F::ExitConfigurationMode, |_| {
         unsupported("this FMU has no structural parameters: there is no Configuration Mode")
     })
 }
@@ -651,7 +670,7 @@ macro_rules! no_clocks {
         #[unsafe(no_mangle)]
         pub extern "C" fn $name(instance: Fmi3Instance, $($arg: $t),*) -> Fmi3Status {
             $(let _ = $arg;)*
-            run(instance, F::Clock(stringify!($name)), |_, _| {
+            run(instance, F::Clock(stringify!($name)), |_| {
                 unsupported("this FMU has no clocks")
             })
         }
@@ -707,7 +726,7 @@ no_clocks!(fmi3SetShiftFraction(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3EvaluateDiscreteStates(instance: Fmi3Instance) -> Fmi3Status {
-    run(instance, F::EvaluateDiscreteStates, |_, _| {
+    run(instance, F::EvaluateDiscreteStates, |_| {
         // No clocked partitions: there is nothing to evaluate outside an event update.
         Ok(Status::Ok)
     })
@@ -723,7 +742,7 @@ pub extern "C" fn fmi3UpdateDiscreteStates(
     next_event_time_defined: *mut Fmi3Boolean,
     next_event_time: *mut f64,
 ) -> Fmi3Status {
-    run(instance, F::UpdateDiscreteStates, |inst, _| {
+    run(instance, F::UpdateDiscreteStates, |inst| {
         let need = out(discrete_states_need_update, "discreteStatesNeedUpdate")?;
         let terminate = out(terminate_simulation, "terminateSimulation")?;
         let nominals = out(
@@ -751,7 +770,7 @@ pub extern "C" fn fmi3UpdateDiscreteStates(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3EnterContinuousTimeMode(instance: Fmi3Instance) -> Fmi3Status {
-    run(instance, F::EnterContinuousTimeMode, |inst, _| {
+    run(instance, F::EnterContinuousTimeMode, |inst| {
         inst.enter_continuous_time_mode()
     })
 }
@@ -763,7 +782,7 @@ pub extern "C" fn fmi3CompletedIntegratorStep(
     enter_event_mode: *mut Fmi3Boolean,
     terminate_simulation: *mut Fmi3Boolean,
 ) -> Fmi3Status {
-    run(instance, F::CompletedIntegratorStep, |_, _| {
+    run(instance, F::CompletedIntegratorStep, |_| {
         let enter = out(enter_event_mode, "enterEventMode")?;
         let terminate = out(terminate_simulation, "terminateSimulation")?;
         *enter = FALSE;
@@ -774,7 +793,7 @@ pub extern "C" fn fmi3CompletedIntegratorStep(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3SetTime(instance: Fmi3Instance, time: f64) -> Fmi3Status {
-    run(instance, F::SetTime, |inst, _| inst.set_time(time))
+    run(instance, F::SetTime, |inst| inst.set_time(time))
 }
 
 #[unsafe(no_mangle)]
@@ -783,7 +802,7 @@ pub extern "C" fn fmi3SetContinuousStates(
     continuous_states: *const f64,
     n_continuous_states: usize,
 ) -> Fmi3Status {
-    run(instance, F::SetContinuousStates, |inst, _| {
+    run(instance, F::SetContinuousStates, |inst| {
         inst.set_continuous_states(slice(
             continuous_states,
             n_continuous_states,
@@ -798,7 +817,7 @@ pub extern "C" fn fmi3GetContinuousStateDerivatives(
     derivatives: *mut f64,
     n_continuous_states: usize,
 ) -> Fmi3Status {
-    run(instance, F::GetContinuousStateDerivatives, |inst, _| {
+    run(instance, F::GetContinuousStateDerivatives, |inst| {
         inst.derivatives(slice_mut(derivatives, n_continuous_states, "derivatives")?)
     })
 }
@@ -809,7 +828,7 @@ pub extern "C" fn fmi3GetEventIndicators(
     event_indicators: *mut f64,
     n_event_indicators: usize,
 ) -> Fmi3Status {
-    run(instance, F::GetEventIndicators, |inst, _| {
+    run(instance, F::GetEventIndicators, |inst| {
         inst.event_indicators(slice_mut(
             event_indicators,
             n_event_indicators,
@@ -824,7 +843,7 @@ pub extern "C" fn fmi3GetContinuousStates(
     continuous_states: *mut f64,
     n_continuous_states: usize,
 ) -> Fmi3Status {
-    run(instance, F::GetContinuousStates, |inst, _| {
+    run(instance, F::GetContinuousStates, |inst| {
         inst.continuous_states(slice_mut(
             continuous_states,
             n_continuous_states,
@@ -839,7 +858,7 @@ pub extern "C" fn fmi3GetNominalsOfContinuousStates(
     nominals: *mut f64,
     n_continuous_states: usize,
 ) -> Fmi3Status {
-    run(instance, F::GetNominalsOfContinuousStates, |inst, _| {
+    run(instance, F::GetNominalsOfContinuousStates, |inst| {
         inst.nominals(slice_mut(nominals, n_continuous_states, "nominals")?)
     })
 }
@@ -849,8 +868,8 @@ pub extern "C" fn fmi3GetNumberOfEventIndicators(
     instance: Fmi3Instance,
     n_event_indicators: *mut usize,
 ) -> Fmi3Status {
-    run(instance, F::GetNumberOfEventIndicators, |_, _| {
-        *out(n_event_indicators, "nEventIndicators")? = Model::NUMBER_OF_EVENT_INDICATORS;
+    run(instance, F::GetNumberOfEventIndicators, |inst| {
+        *out(n_event_indicators, "nEventIndicators")? = inst.number_of_event_indicators();
         Ok(Status::Ok)
     })
 }
@@ -860,8 +879,8 @@ pub extern "C" fn fmi3GetNumberOfContinuousStates(
     instance: Fmi3Instance,
     n_continuous_states: *mut usize,
 ) -> Fmi3Status {
-    run(instance, F::GetNumberOfContinuousStates, |_, _| {
-        *out(n_continuous_states, "nContinuousStates")? = Model::NUMBER_OF_STATES;
+    run(instance, F::GetNumberOfContinuousStates, |inst| {
+        *out(n_continuous_states, "nContinuousStates")? = inst.number_of_states();
         Ok(Status::Ok)
     })
 }
@@ -870,7 +889,7 @@ pub extern "C" fn fmi3GetNumberOfContinuousStates(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3EnterStepMode(instance: Fmi3Instance) -> Fmi3Status {
-    run(instance, F::EnterStepMode, |inst, _| inst.enter_step_mode())
+    run(instance, F::EnterStepMode, |inst| inst.enter_step_mode())
 }
 
 #[unsafe(no_mangle)]
@@ -882,7 +901,7 @@ pub extern "C" fn fmi3GetOutputDerivatives(
     _values: *mut f64,
     _n_values: usize,
 ) -> Fmi3Status {
-    run(instance, F::GetOutputDerivatives, |_, _| {
+    run(instance, F::GetOutputDerivatives, |_| {
         unsupported("output derivatives are not provided (maxOutputDerivativeOrder is 0)")
     })
 }
@@ -898,7 +917,7 @@ pub extern "C" fn fmi3DoStep(
     early_return: *mut Fmi3Boolean,
     last_successful_time: *mut f64,
 ) -> Fmi3Status {
-    run(instance, F::DoStep, |inst, _| {
+    run(instance, F::DoStep, |inst| {
         let event = out(event_handling_needed, "eventHandlingNeeded")?;
         let terminate = out(terminate_simulation, "terminateSimulation")?;
         let early = out(early_return, "earlyReturn")?;
@@ -920,7 +939,7 @@ pub extern "C" fn fmi3ActivateModelPartition(
     _clock_reference: Fmi3ValueReference,
     _activation_time: f64,
 ) -> Fmi3Status {
-    run(instance, F::ActivateModelPartition, |_, _| {
+    run(instance, F::ActivateModelPartition, |_| {
         unsupported("Scheduled Execution is not supported")
     })
 }

@@ -7,9 +7,8 @@ use serde::{Deserialize, Serialize};
 
 use super::fmu_state;
 use super::logging::{Category, Logger};
-use super::model_description;
 use super::model_interface::{FmiModel, Kind, ModelError, Version};
-use super::state_machine::{Entry, Interface, MachineState};
+use super::state_machine::{Interface, MachineState, Rule};
 use super::variables::{Causality, Initial, Role, VarType, Variability, Variable};
 
 /// `fmi2Status` / `fmi3Status` (the same numbers; `Pending` is FMI 2.0 only).
@@ -115,23 +114,10 @@ fn same_time(a: f64, b: f64) -> bool {
 }
 
 impl<M: FmiModel> Instance<M> {
-    /// `fmi2Instantiate` / `fmi3Instantiate…` after the C adapter has checked the pointers:
-    /// `token` must be this FMU's guid (FMI 2.0) or instantiation token (FMI 3.0).
-    pub fn new(version: Version, kind: Kind, token: &str, logger: Logger) -> Result<Self, String> {
-        let (own, what, function) = match version {
-            Version::Fmi2 => (model_description::guid(), "GUID", "fmi2Instantiate"),
-            Version::Fmi3 => (
-                model_description::instantiation_token(),
-                "instantiationToken",
-                "fmi3Instantiate",
-            ),
-        };
-        if token != own {
-            let message = format!("{function}: {what} {token} does not match this FMU's {own}");
-            logger.log(Status::Error as i32, Category::StatusError, &message);
-            return Err(message);
-        }
-        Ok(Self {
+    /// `fmi2Instantiate` / `fmi3Instantiate…` once the registry has chosen the model by `token`,
+    /// its guid (FMI 2.0) or instantiation token (FMI 3.0).
+    pub fn new(version: Version, kind: Kind, token: String, logger: Logger) -> Self {
+        Self {
             version,
             kind,
             event_mode_used: false,
@@ -142,8 +128,8 @@ impl<M: FmiModel> Instance<M> {
             start_time: 0.0,
             stop_time: None,
             model: M::new(kind),
-            guid: own,
-        })
+            guid: token,
+        }
     }
 
     pub fn kind(&self) -> Kind {
@@ -187,14 +173,9 @@ impl<M: FmiModel> Instance<M> {
         self.logger.is_enabled(category)
     }
 
-    /// Runs `body` as function `f`: checks the interface and the state table first, logs and
-    /// maps a fault, and moves to the error state when the fault says so.
-    pub fn call<F: Entry>(
-        &mut self,
-        f: F,
-        body: impl FnOnce(&mut Self) -> Outcome<Status>,
-    ) -> Status {
-        let rule = f.rule();
+    /// Before running function `rule`: checks the interface and the state table, logs a refusal
+    /// and returns its status.
+    pub fn enter(&self, rule: &Rule) -> Result<(), Status> {
         if self.log_enabled(Category::All) {
             self.log(
                 Status::Ok,
@@ -214,14 +195,20 @@ impl<M: FmiModel> Instance<M> {
                 rule.name, rule.interface, self.kind
             );
             self.log(Status::Error, Category::StatusError, &message);
-            return Status::Error;
+            return Err(Status::Error);
         }
-        if !f.allowed_in(self.state) {
+        if rule.allowed & self.state.bit() == 0 {
             let message = format!("{}: not allowed in state {}", rule.name, self.state_name());
             self.log(Status::Error, Category::StatusError, &message);
-            return Status::Error;
+            return Err(Status::Error);
         }
-        match body(self) {
+        Ok(())
+    }
+
+    /// After running function `rule`: logs and maps a fault, and moves to the error state when
+    /// the fault says so.
+    pub fn leave(&mut self, rule: &Rule, result: Outcome<Status>) -> Status {
+        match result {
             Ok(status) => status,
             Err(fault) => {
                 let category = if fault.status == Status::Fatal {
@@ -329,20 +316,30 @@ impl<M: FmiModel> Instance<M> {
 
     // Variables.
 
-    fn lookup(&self, ty: VarType, vr: u32) -> Outcome<&'static Variable> {
+    /// The row of a value reference accessed as `ty`: FMI 2.0 accesses enumerations as
+    /// Integers, FMI 3.0 as Int64 (`VarType::Enumeration` here).
+    fn lookup(&self, ty: VarType, vr: u32) -> Outcome<&'static Variable<M::Key>> {
         M::variables()
             .iter()
-            .find(|v| v.ty == ty && v.vr == vr)
+            .find(|v| {
+                v.vr == vr
+                    && (v.ty == ty
+                        || (self.version == Version::Fmi2
+                            && ty == VarType::Integer
+                            && v.ty == VarType::Enumeration))
+            })
             .ok_or_else(|| {
-                Fault::refuse(format!(
-                    "no {} variable has value reference {vr}",
-                    ty.name()
-                ))
+                let name = match (self.version, ty) {
+                    (Version::Fmi3, VarType::Enumeration) => "Int64 (enumeration)",
+                    (Version::Fmi3, t) => t.fmi3_name(),
+                    (Version::Fmi2, t) => t.name(),
+                };
+                Fault::refuse(format!("no {name} variable has value reference {vr}"))
             })
     }
 
     /// Whether a variable may be set in the current state (FMI 2.0 §2.2.7, table of setters).
-    fn check_settable(&self, v: &Variable) -> Outcome {
+    fn check_settable(&self, v: &Variable<M::Key>) -> Outcome {
         let before_init = matches!(
             self.state,
             MachineState::Instantiated | MachineState::InitializationMode
@@ -433,6 +430,29 @@ impl<M: FmiModel> Instance<M> {
         Ok(Status::Ok)
     }
 
+    /// FMI 3.0 `fmi3GetInt64`: the enumerations.
+    pub fn get_enumeration(&self, vrs: &[u32], out: &mut [i64]) -> Outcome<Status> {
+        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            let v = self.lookup(VarType::Enumeration, *vr)?;
+            *slot = i64::from(self.model.get_integer(v.key)?);
+        }
+        Ok(Status::Ok)
+    }
+
+    /// FMI 3.0 `fmi3SetInt64`: the enumerations (all or nothing).
+    pub fn set_enumeration(&mut self, vrs: &[u32], values: &[i64]) -> Outcome<Status> {
+        let mut model = self.model.clone();
+        for (vr, value) in vrs.iter().zip(values) {
+            let v = self.lookup(VarType::Enumeration, *vr)?;
+            self.check_settable(v)?;
+            let value = i32::try_from(*value)
+                .map_err(|_| Fault::refuse(format!("{} = {value} is out of range", v.name)))?;
+            model.set_integer(v.key, value)?;
+        }
+        self.model = model;
+        Ok(Status::Ok)
+    }
+
     /// Boolean and String: this FMU has none, so any reference is invalid.
     pub fn no_variables_of(&self, ty: &str, vrs: &[u32]) -> Outcome<Status> {
         match vrs.first() {
@@ -452,7 +472,7 @@ impl<M: FmiModel> Instance<M> {
         seed: &[f64],
         out: &mut [f64],
     ) -> Outcome<Status> {
-        if !super::model_description::PROVIDES_DIRECTIONAL_DERIVATIVES {
+        if !M::description().capabilities.directional_derivatives {
             return Err(Fault::refuse("directional derivatives are not provided"));
         }
         if seed.len() != knowns.len() || out.len() != unknowns.len() {
@@ -463,7 +483,7 @@ impl<M: FmiModel> Instance<M> {
         if let Some(bad) = seed.iter().find(|s| !s.is_finite()) {
             return Err(Fault::refuse(format!("seed value {bad} is not finite")));
         }
-        let keys = |vrs: &[u32]| -> Outcome<Vec<super::variables::Var>> {
+        let keys = |vrs: &[u32]| -> Outcome<Vec<M::Key>> {
             vrs.iter()
                 .map(|&vr| self.lookup(VarType::Real, vr).map(|v| v.key))
                 .collect()
@@ -521,7 +541,12 @@ impl<M: FmiModel> Instance<M> {
     }
 
     fn identity(&self) -> String {
-        format!("{} {} {}", M::MODEL_IDENTIFIER, M::MODEL_VERSION, self.guid)
+        format!(
+            "{} {} {}",
+            M::description().model_identifier,
+            M::MODEL_VERSION,
+            self.guid
+        )
     }
 
     pub fn serialize(&self, s: &Snapshot<M>) -> Outcome<Vec<u8>> {

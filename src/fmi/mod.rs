@@ -1,9 +1,15 @@
-//! The FMI layer: the valve as a Functional Mock-up Unit, FMI 2.0 and FMI 3.0 (Model Exchange and
-//! Co-Simulation; FMI 3.0 CS with event mode and early return), from one shared library.
+//! The FMI layer: Functional Mock-up Units, FMI 2.0 and FMI 3.0 (Model Exchange and
+//! Co-Simulation; FMI 3.0 CS with event mode and early return), every registered model from one
+//! shared library.
 //!
-//! - [`variables`]: the one table of variables (value references, causality, start values);
-//! - [`model_description`]: `modelDescription.xml` generated from it, and the guid;
-//! - [`model_interface`]: the contract the FMI layer needs from a model; [`valve`] implements it;
+//! - [`variables`]: the shape of a model's one table of variables (value references,
+//!   causality, start values, units);
+//! - [`description`]: the rest of a model's description (names, capabilities, units, types);
+//! - [`model_description`]: `modelDescription.xml` generated from both, and the guid;
+//! - [`model_interface`]: the contract the FMI layer needs from a model; the adapters in
+//!   `crate::components` implement it;
+//! - [`registry`]: the entry of one model in the registry `crate::components::ADAPTERS`;
+//! - [`component`]: the type-erased instance behind a C pointer;
 //! - [`state_machine`]: the allowed-state table per function;
 //! - [`instance`]: the generic instance (life cycle, logging, FMU state, ME calls, CS driver);
 //! - [`fmu_state`]: the versioned, checked serialization of FMU states;
@@ -11,7 +17,8 @@
 //! - [`fmi2`]: the 44 `extern "C"` functions of `fmi2Functions.h`;
 //! - [`fmi3`]: the 75 `extern "C"` functions of `fmi3Functions.h`.
 //!
-//! The physics is reached only through `crate::model` and `crate::sim`: this layer computes none.
+//! This layer computes no physics and names no model: it knows a model only through
+//! [`model_interface::FmiModel`] and the registry's list.
 #![deny(
     clippy::unwrap_used,
     clippy::expect_used,
@@ -21,6 +28,8 @@
 )]
 
 pub mod abi;
+pub mod component;
+pub mod description;
 pub mod fmi2;
 pub mod fmi3;
 pub mod fmu_state;
@@ -28,6 +37,6 @@ pub mod instance;
 pub mod logging;
 pub mod model_description;
 pub mod model_interface;
+pub mod registry;
 pub mod state_machine;
-pub mod valve;
 pub mod variables;

@@ -6,7 +6,8 @@
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
-use super::variables::{Var, Variable};
+use super::description::Description;
+use super::variables::{Key, Variable};
 
 /// The FMI interface an instance was created for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
@@ -51,25 +52,29 @@ pub struct StepOutcome {
     pub event_time: Option<f64>,
 }
 
-pub trait FmiModel: Clone + Serialize + DeserializeOwned {
-    /// `modelIdentifier`: also names the shared library.
-    const MODEL_IDENTIFIER: &'static str;
+/// A model adapter: what one FMU is. Registered once in `crate::components::ADAPTERS`.
+pub trait FmiModel: Clone + Serialize + DeserializeOwned + Send + 'static {
+    /// The key of the variable table's rows.
+    type Key: Key;
     /// The version of the model (the crate version): part of the identity of FMU states.
     const MODEL_VERSION: &'static str;
     const NUMBER_OF_STATES: usize;
     const NUMBER_OF_EVENT_INDICATORS: usize;
 
     /// The variable table.
-    fn variables() -> &'static [Variable];
+    fn variables() -> &'static [Variable<Self::Key>];
+
+    /// Names, interfaces, capabilities, default experiment, units and types.
+    fn description() -> &'static Description;
 
     /// The model at its start values.
     fn new(kind: Kind) -> Self;
 
-    fn get_real(&self, key: Var) -> Result<f64, ModelError>;
-    fn get_integer(&self, key: Var) -> Result<i32, ModelError>;
+    fn get_real(&self, key: Self::Key) -> Result<f64, ModelError>;
+    fn get_integer(&self, key: Self::Key) -> Result<i32, ModelError>;
     /// Sets a value; the instance has already checked that the variable may be set now.
-    fn set_real(&mut self, key: Var, value: f64) -> Result<(), ModelError>;
-    fn set_integer(&mut self, key: Var, value: i32) -> Result<(), ModelError>;
+    fn set_real(&mut self, key: Self::Key, value: f64) -> Result<(), ModelError>;
+    fn set_integer(&mut self, key: Self::Key, value: i32) -> Result<(), ModelError>;
 
     /// `fmi2ExitInitializationMode`: checks the parameters and start values, prepares the run.
     fn initialize(&mut self, time: f64) -> Result<(), ModelError>;
@@ -86,8 +91,8 @@ pub trait FmiModel: Clone + Serialize + DeserializeOwned {
     /// the current state and mode (the slices have matching lengths).
     fn directional_derivative(
         &self,
-        unknowns: &[Var],
-        knowns: &[Var],
+        unknowns: &[Self::Key],
+        knowns: &[Self::Key],
         seed: &[f64],
         out: &mut [f64],
     ) -> Result<(), ModelError>;

@@ -1,18 +1,26 @@
-//! The FMU's variables: ONE declarative table, the single source of truth for value references,
-//! types, causality, variability, start values and descriptions, for FMI 2.0 and FMI 3.0 alike.
-//! Both `modelDescription.xml` files are generated from it ([`super::model_description`]), the C
-//! ABIs look value references up in it, and the valve binds each row to its physics by [`Var`],
-//! never by number. Value references are unique across all variables (FMI 3.0 requires it;
-//! FMI 2.0 allows it), so one number names one variable in both FMUs.
+//! The shape of an FMU's variable table: each model adapter (`crate::components`) declares ONE
+//! table of [`Variable`] rows, keyed by its own key enum `K`, the single source of truth for value
+//! references, types, causality, variability, start values, units and descriptions, for FMI 2.0
+//! and FMI 3.0 alike. Both `modelDescription.xml` files are generated from it
+//! ([`super::model_description`]), the instance looks value references up in it, and the adapter
+//! binds each row to its physics by key, never by number. Value references are unique across all
+//! variables of a table (FMI 3.0 requires it; FMI 2.0 allows it), checked by [`check_table`].
 
-use crate::model::ValveParams;
-use crate::solver::Tolerances;
+use std::fmt::Debug;
+
+/// What a variable key must be: a plain, comparable, printable value (a fieldless enum).
+pub trait Key: Copy + Eq + Debug + Send + 'static {}
+
+impl<T: Copy + Eq + Debug + Send + 'static> Key for T {}
 
 /// The base type of a variable: FMI 2.0 `Real`/`Integer`, FMI 3.0 `Float64`/`Int32`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum VarType {
     Real,
     Integer,
+    /// An enumeration of a declared type (`Variable::declared_type`): FMI 2.0 accesses it as an
+    /// Integer, FMI 3.0 as an Int64.
+    Enumeration,
 }
 
 impl VarType {
@@ -21,6 +29,7 @@ impl VarType {
         match self {
             VarType::Real => "Real",
             VarType::Integer => "Integer",
+            VarType::Enumeration => "Enumeration",
         }
     }
 
@@ -29,6 +38,7 @@ impl VarType {
         match self {
             VarType::Real => "Float64",
             VarType::Integer => "Int32",
+            VarType::Enumeration => "Enumeration",
         }
     }
 }
@@ -39,6 +49,8 @@ pub enum Causality {
     Input,
     Output,
     Local,
+    /// A parameter computed from the others at initialization (FMI `calculatedParameter`).
+    CalculatedParameter,
     /// Time, the independent variable.
     Independent,
 }
@@ -50,6 +62,7 @@ impl Causality {
             Causality::Input => "input",
             Causality::Output => "output",
             Causality::Local => "local",
+            Causality::CalculatedParameter => "calculatedParameter",
             Causality::Independent => "independent",
         }
     }
@@ -99,13 +112,13 @@ impl Initial {
 
 /// The role of a variable in the model structure.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Role {
+pub enum Role<K> {
     /// A parameter or input.
     Known,
     /// A continuous state.
     State,
     /// The derivative of the state with this key.
-    Derivative(Var),
+    Derivative(K),
     /// An output (listed under `ModelStructure/Outputs`).
     Output,
     /// The independent variable (time).
@@ -115,37 +128,10 @@ pub enum Role {
     EventIndicator,
 }
 
-/// Which quantity of the valve a row is: the key the model binds to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Var {
-    Time,
-    Kappa,
-    Beta,
-    Delta,
-    R,
-    BypassTolerance,
-    Rtol,
-    Atol,
-    Q,
-    Lift,
-    Velocity,
-    Pressure,
-    DerLift,
-    DerVelocity,
-    DerPressure,
-    ValveFlow,
-    Mode,
-    ImpactCount,
-    BypassCount,
-    ReleaseCount,
-    ImpactIndicator,
-    ReleaseIndicator,
-}
-
-/// One row of the table.
+/// One row of a table; `K` is the model's key.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Variable {
-    pub key: Var,
+pub struct Variable<K: 'static> {
+    pub key: K,
     pub name: &'static str,
     pub vr: u32,
     pub ty: VarType,
@@ -156,38 +142,62 @@ pub struct Variable {
     pub start: Option<f64>,
     /// The nominal value of a Real (states: the scale an importer's absolute tolerance uses).
     pub nominal: Option<f64>,
-    pub role: Role,
+    /// The unit of a Real, one of the model's unit definitions (`None`: dimensionless).
+    pub unit: Option<&'static str>,
+    /// The display unit an importer shows by default (one of the unit's display units).
+    pub display_unit: Option<&'static str>,
+    /// The declared type (an enumeration type of the model's description).
+    pub declared_type: Option<&'static str>,
+    pub role: Role<K>,
     /// Variables the value depends on (`ModelStructure` dependencies), by key; `None` means
     /// "depends on everything" (no `dependencies` attribute).
-    pub depends_on: Option<&'static [Var]>,
+    pub depends_on: Option<&'static [K]>,
     pub description: &'static str,
 }
 
-/// Defaults of the rows, so each row states only what is particular to it.
-const BASE: Variable = Variable {
-    key: Var::Kappa,
-    name: "",
-    vr: 0,
-    ty: VarType::Real,
-    causality: Causality::Local,
-    variability: Variability::Continuous,
-    initial: Initial::Calculated,
-    start: None,
-    nominal: None,
-    role: Role::Known,
-    depends_on: None,
-    description: "",
-};
+/// The defaults of a row, so each row states only what is particular to it (`..base(key)`).
+pub const fn base<K: Copy>(key: K) -> Variable<K> {
+    Variable {
+        key,
+        name: "",
+        vr: 0,
+        ty: VarType::Real,
+        causality: Causality::Local,
+        variability: Variability::Continuous,
+        initial: Initial::Calculated,
+        start: None,
+        nominal: None,
+        unit: None,
+        display_unit: None,
+        declared_type: None,
+        role: Role::Known,
+        depends_on: None,
+        description: "",
+    }
+}
 
-const fn parameter(
-    key: Var,
+/// Time, the independent variable.
+pub const fn time<K: Copy>(key: K, vr: u32) -> Variable<K> {
+    Variable {
+        name: "time",
+        vr,
+        causality: Causality::Independent,
+        initial: Initial::None,
+        role: Role::Independent,
+        description: "simulation time",
+        ..base(key)
+    }
+}
+
+/// A fixed parameter with a start value.
+pub const fn parameter<K: Copy>(
+    key: K,
     name: &'static str,
     vr: u32,
     start: f64,
     description: &'static str,
-) -> Variable {
+) -> Variable<K> {
     Variable {
-        key,
         name,
         vr,
         causality: Causality::Parameter,
@@ -195,20 +205,58 @@ const fn parameter(
         initial: Initial::Exact,
         start: Some(start),
         description,
-        ..BASE
+        ..base(key)
     }
 }
 
-const fn state(
-    key: Var,
+/// A parameter computed from the others (`causality="calculatedParameter"`).
+pub const fn calculated_parameter<K: Copy>(
+    key: K,
+    name: &'static str,
+    vr: u32,
+    description: &'static str,
+) -> Variable<K> {
+    Variable {
+        name,
+        vr,
+        causality: Causality::CalculatedParameter,
+        variability: Variability::Fixed,
+        initial: Initial::Calculated,
+        description,
+        ..base(key)
+    }
+}
+
+/// A continuous input with a start value.
+pub const fn input<K: Copy>(
+    key: K,
+    name: &'static str,
+    vr: u32,
+    start: f64,
+    description: &'static str,
+) -> Variable<K> {
+    Variable {
+        name,
+        vr,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        initial: Initial::None,
+        start: Some(start),
+        description,
+        ..base(key)
+    }
+}
+
+/// A continuous state with its start and nominal values.
+pub const fn state<K: Copy>(
+    key: K,
     name: &'static str,
     vr: u32,
     start: f64,
     nominal: f64,
     description: &'static str,
-) -> Variable {
+) -> Variable<K> {
     Variable {
-        key,
         name,
         vr,
         initial: Initial::Exact,
@@ -216,34 +264,58 @@ const fn state(
         nominal: Some(nominal),
         role: Role::State,
         description,
-        ..BASE
+        ..base(key)
     }
 }
 
-const fn derivative(
-    key: Var,
-    of: Var,
+/// The derivative of the state `of`.
+pub const fn derivative<K: Copy>(
+    key: K,
+    of: K,
     name: &'static str,
     vr: u32,
     nominal: f64,
-    depends_on: &'static [Var],
+    depends_on: &'static [K],
     description: &'static str,
-) -> Variable {
+) -> Variable<K> {
     Variable {
-        key,
         name,
         vr,
         nominal: Some(nominal),
         role: Role::Derivative(of),
         depends_on: Some(depends_on),
         description,
-        ..BASE
+        ..base(key)
     }
 }
 
-const fn counter(key: Var, name: &'static str, vr: u32, description: &'static str) -> Variable {
+/// A continuous output.
+pub const fn output<K: Copy>(
+    key: K,
+    name: &'static str,
+    vr: u32,
+    depends_on: &'static [K],
+    description: &'static str,
+) -> Variable<K> {
     Variable {
-        key,
+        name,
+        vr,
+        causality: Causality::Output,
+        role: Role::Output,
+        depends_on: Some(depends_on),
+        description,
+        ..base(key)
+    }
+}
+
+/// A discrete Integer output (a counter).
+pub const fn counter<K: Copy>(
+    key: K,
+    name: &'static str,
+    vr: u32,
+    description: &'static str,
+) -> Variable<K> {
+    Variable {
         name,
         vr,
         ty: VarType::Integer,
@@ -251,248 +323,127 @@ const fn counter(key: Var, name: &'static str, vr: u32, description: &'static st
         variability: Variability::Discrete,
         role: Role::Output,
         description,
-        ..BASE
+        ..base(key)
     }
 }
 
-/// Defaults come from the physics and the solver, where they are written once.
-const P: ValveParams = ValveParams::DEFAULT;
-const T: Tolerances = Tolerances::DEFAULT;
-
-/// The table. Order is the order of `ModelVariables` (indices in dependencies are 1-based
-/// positions in it).
-pub const VARIABLES: &[Variable] = &[
+/// A discrete enumeration output of a declared type.
+pub const fn enumeration<K: Copy>(
+    key: K,
+    name: &'static str,
+    vr: u32,
+    declared_type: &'static str,
+    description: &'static str,
+) -> Variable<K> {
     Variable {
-        key: Var::Time,
-        name: "time",
-        vr: 0,
-        causality: Causality::Independent,
-        initial: Initial::None,
-        role: Role::Independent,
-        description: "simulation time",
-        ..BASE
-    },
-    parameter(
-        Var::Kappa,
-        "kappa",
-        1,
-        P.kappa,
-        "viscous damping kappa (>= 0)",
-    ),
-    parameter(
-        Var::Beta,
-        "beta",
-        2,
-        P.beta,
-        "system compliance to spring stiffness ratio beta (> 0)",
-    ),
-    parameter(
-        Var::Delta,
-        "delta",
-        3,
-        P.delta,
-        "spring precompression when closed delta (> 0)",
-    ),
-    parameter(
-        Var::R,
-        "r",
-        4,
-        P.r,
-        "coefficient of restitution at the seat r (0 < r < 1)",
-    ),
-    parameter(
-        Var::BypassTolerance,
-        "bypass_tolerance",
-        5,
-        P.bypass_tolerance,
-        "tolerance epsilon of the chatter bypass test (> 0)",
-    ),
-    parameter(
-        Var::Rtol,
-        "rtol",
-        6,
-        T.rtol,
-        "relative tolerance of the internal solver (Co-Simulation)",
-    ),
-    parameter(
-        Var::Atol,
-        "atol",
-        7,
-        T.atol,
-        "absolute tolerance of the internal solver (Co-Simulation)",
-    ),
-    Variable {
-        key: Var::Q,
-        name: "q",
-        vr: 8,
-        causality: Causality::Input,
-        variability: Variability::Continuous,
-        initial: Initial::None,
-        start: Some(P.q),
-        description: "pump flow rate q (>= 0)",
-        ..BASE
-    },
-    state(
-        Var::Lift,
-        "lift",
-        9,
-        0.0,
-        0.01,
-        "plug displacement above the seat y1 (>= 0)",
-    ),
-    state(Var::Velocity, "velocity", 10, 0.0, 0.1, "plug velocity y2"),
-    state(
-        Var::Pressure,
-        "pressure",
-        11,
-        P.delta,
-        10.0,
-        "system pressure y3 (>= 0); follows delta unless set",
-    ),
-    derivative(
-        Var::DerLift,
-        Var::Lift,
-        "der(lift)",
-        12,
-        0.1,
-        &[Var::Velocity],
-        "lift rate",
-    ),
-    derivative(
-        Var::DerVelocity,
-        Var::Velocity,
-        "der(velocity)",
-        13,
-        1.0,
-        &[Var::Lift, Var::Velocity, Var::Pressure],
-        "plug acceleration",
-    ),
-    derivative(
-        Var::DerPressure,
-        Var::Pressure,
-        "der(pressure)",
-        14,
-        1.0,
-        &[Var::Q, Var::Lift, Var::Pressure],
-        "pressure rate",
-    ),
-    Variable {
-        key: Var::ValveFlow,
-        name: "valve_flow",
-        vr: 15,
-        causality: Causality::Output,
-        role: Role::Output,
-        nominal: Some(0.01),
-        depends_on: Some(&[Var::Lift, Var::Pressure]),
-        description: "valve flow lift*sqrt(pressure)",
-        ..BASE
-    },
-    Variable {
-        description: "0 = flight (off the seat), 1 = stick (resting on the seat)",
-        ..counter(Var::Mode, "mode", 16, "")
-    },
-    counter(
-        Var::ImpactCount,
-        "impact_count",
-        17,
-        "number of ordinary impacts so far",
-    ),
-    counter(
-        Var::BypassCount,
-        "bypass_count",
-        18,
-        "number of chatter bypasses so far",
-    ),
-    counter(
-        Var::ReleaseCount,
-        "release_count",
-        19,
-        "number of releases from the seat so far",
-    ),
-    Variable {
-        key: Var::ImpactIndicator,
-        name: "impact_indicator",
-        vr: 20,
-        role: Role::EventIndicator,
-        description: "event indicator of impacts: lift over the last outgoing speed, crosses zero at an impact (flight; 1 in stick)",
-        ..BASE
-    },
-    Variable {
-        key: Var::ReleaseIndicator,
-        name: "release_indicator",
-        vr: 21,
-        role: Role::EventIndicator,
-        description: "event indicator of the release: the free acceleration, rises through zero at release (stick; -1 in flight)",
-        ..BASE
-    },
-];
-
-/// The row of a value reference of a type.
-pub fn lookup(ty: VarType, vr: u32) -> Option<&'static Variable> {
-    VARIABLES.iter().find(|v| v.ty == ty && v.vr == vr)
+        ty: VarType::Enumeration,
+        declared_type: Some(declared_type),
+        ..counter(key, name, vr, description)
+    }
 }
 
-/// The row of a key (every key has exactly one row; checked by a test).
-pub fn row(key: Var) -> Option<&'static Variable> {
-    VARIABLES.iter().find(|v| v.key == key)
+/// An event indicator (Model Exchange; FMI 3.0 lists it in the model structure).
+pub const fn event_indicator<K: Copy>(
+    key: K,
+    name: &'static str,
+    vr: u32,
+    description: &'static str,
+) -> Variable<K> {
+    Variable {
+        name,
+        vr,
+        role: Role::EventIndicator,
+        description,
+        ..base(key)
+    }
+}
+
+/// The row of a value reference of a type.
+pub fn lookup<K: Key>(
+    vars: &'static [Variable<K>],
+    ty: VarType,
+    vr: u32,
+) -> Option<&'static Variable<K>> {
+    vars.iter().find(|v| v.ty == ty && v.vr == vr)
+}
+
+/// The row of a key (every key has exactly one row; [`check_table`]).
+pub fn row<K: Key>(vars: &'static [Variable<K>], key: K) -> Option<&'static Variable<K>> {
+    vars.iter().find(|v| v.key == key)
+}
+
+/// The start value of a key (0 for a row without one).
+pub fn start<K: Key>(vars: &'static [Variable<K>], key: K) -> f64 {
+    row(vars, key).and_then(|v| v.start).unwrap_or(0.0)
 }
 
 /// The value reference of a key.
-pub fn vr(key: Var) -> Option<u32> {
-    row(key).map(|v| v.vr)
+pub fn vr<K: Key>(vars: &'static [Variable<K>], key: K) -> Option<u32> {
+    row(vars, key).map(|v| v.vr)
 }
 
 /// The 1-based index of a key in `ModelVariables`.
-pub fn index(key: Var) -> Option<usize> {
-    VARIABLES.iter().position(|v| v.key == key).map(|i| i + 1)
+pub fn index<K: Key>(vars: &'static [Variable<K>], key: K) -> Option<usize> {
+    vars.iter().position(|v| v.key == key).map(|i| i + 1)
 }
 
 /// The row of a value reference, whatever its type (value references are unique).
-pub fn by_vr(vr: u32) -> Option<&'static Variable> {
-    VARIABLES.iter().find(|v| v.vr == vr)
+pub fn by_vr<K: Key>(vars: &'static [Variable<K>], vr: u32) -> Option<&'static Variable<K>> {
+    vars.iter().find(|v| v.vr == vr)
 }
 
 /// The event indicators, in the order of the indicator vector.
-pub fn event_indicators() -> impl Iterator<Item = &'static Variable> {
-    VARIABLES.iter().filter(|v| v.role == Role::EventIndicator)
+pub fn event_indicators<K: Key>(
+    vars: &'static [Variable<K>],
+) -> impl Iterator<Item = &'static Variable<K>> {
+    vars.iter().filter(|v| v.role == Role::EventIndicator)
 }
 
 /// The continuous states, in the order of the state vector.
-pub fn states() -> impl Iterator<Item = &'static Variable> {
-    VARIABLES.iter().filter(|v| v.role == Role::State)
+pub fn states<K: Key>(vars: &'static [Variable<K>]) -> impl Iterator<Item = &'static Variable<K>> {
+    vars.iter().filter(|v| v.role == Role::State)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn value_references_are_unique_across_all_variables_and_keys_unique() {
-        for (i, a) in VARIABLES.iter().enumerate() {
-            for b in &VARIABLES[i + 1..] {
-                assert!(
-                    a.vr != b.vr,
-                    "{} and {} share a value reference",
-                    a.name,
-                    b.name
-                );
-                assert_ne!(a.key, b.key, "{} and {} share a key", a.name, b.name);
-                assert_ne!(a.name, b.name);
+/// The table's invariants: unique value references, keys and names; derivatives in the order
+/// of the states; every Real with a unit or explicitly dimensionless is the adapter's choice,
+/// but an enumeration always has a declared type and a display unit always a unit.
+pub fn check_table<K: Key>(vars: &'static [Variable<K>]) -> Result<(), String> {
+    for (i, a) in vars.iter().enumerate() {
+        for b in &vars[i + 1..] {
+            if a.vr == b.vr || a.key == b.key || a.name == b.name {
+                return Err(format!(
+                    "{} and {} share a value reference, key or name",
+                    a.name, b.name
+                ));
+            }
+        }
+        if (a.ty == VarType::Enumeration) != a.declared_type.is_some() {
+            return Err(format!(
+                "{}: an enumeration needs a declared type, and only it",
+                a.name
+            ));
+        }
+        if a.display_unit.is_some() && a.unit.is_none() {
+            return Err(format!("{}: a display unit without a unit", a.name));
+        }
+        for dep in a.depends_on.unwrap_or(&[]) {
+            if row(vars, *dep).is_none() {
+                return Err(format!("{} depends on {dep:?}, which has no row", a.name));
             }
         }
     }
-
-    #[test]
-    fn derivatives_follow_the_state_order() {
-        let states: Vec<Var> = states().map(|v| v.key).collect();
-        let ders: Vec<Var> = VARIABLES
-            .iter()
-            .filter_map(|v| match v.role {
-                Role::Derivative(of) => Some(of),
-                _ => None,
-            })
-            .collect();
-        assert_eq!(states, ders);
-        assert_eq!(states, [Var::Lift, Var::Velocity, Var::Pressure]);
+    let states: Vec<K> = states(vars).map(|v| v.key).collect();
+    let ders: Vec<K> = vars
+        .iter()
+        .filter_map(|v| match v.role {
+            Role::Derivative(of) => Some(of),
+            _ => None,
+        })
+        .collect();
+    if states != ders {
+        return Err(format!(
+            "derivatives {ders:?} do not follow the states {states:?}"
+        ));
     }
+    Ok(())
 }

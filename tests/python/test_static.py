@@ -37,7 +37,7 @@ def test_the_packaged_model_description_is_the_checked_in_one():
     with zipfile.ZipFile(FMU) as z:
         packaged = z.read("modelDescription.xml").decode()
         names = set(z.namelist())
-    assert packaged == (ROOT / "modelDescription" / "modelDescription.xml").read_text()
+    assert packaged == (ROOT / "modelDescription" / "ReliefValve" / "fmi2" / "modelDescription.xml").read_text()
     assert {"documentation/index.html", "extra/reference/samples.csv", "extra/reference/events.csv"} <= names
     html = zipfile.ZipFile(FMU).read("documentation/index.html").decode()
     for needle in ("y3' = β·(q − y1·√y3)", "bypass", "valve_flow", "How to use"):

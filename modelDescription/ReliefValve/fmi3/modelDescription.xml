@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ReliefValve" instantiationToken="{001857e1-fd17-7467-e5d6-520023ba4c75}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ReliefValve" instantiationToken="{4b5f17a4-ca29-d12a-2f7d-a92e56376fc1}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="ReliefValve" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="ReliefValve" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" canHandleVariableCommunicationStepSize="true" hasEventMode="true" mightReturnEarlyFromDoStep="true"/>
   <LogCategories>
@@ -23,9 +23,9 @@
     <Float64 name="lift" valueReference="9" description="plug displacement above the seat y1 (&gt;= 0)" causality="local" variability="continuous" initial="exact" start="0" nominal="0.01"/>
     <Float64 name="velocity" valueReference="10" description="plug velocity y2" causality="local" variability="continuous" initial="exact" start="0" nominal="0.1"/>
     <Float64 name="pressure" valueReference="11" description="system pressure y3 (&gt;= 0); follows delta unless set" causality="local" variability="continuous" initial="exact" start="10" nominal="10"/>
-    <Float64 name="der(lift)" valueReference="12" description="lift rate" causality="local" variability="continuous" initial="calculated" nominal="0.1" derivative="9"/>
-    <Float64 name="der(velocity)" valueReference="13" description="plug acceleration" causality="local" variability="continuous" initial="calculated" nominal="1" derivative="10"/>
-    <Float64 name="der(pressure)" valueReference="14" description="pressure rate" causality="local" variability="continuous" initial="calculated" nominal="1" derivative="11"/>
+    <Float64 name="der(lift)" valueReference="12" description="lift rate" causality="local" variability="continuous" initial="calculated" derivative="9" nominal="0.1"/>
+    <Float64 name="der(velocity)" valueReference="13" description="plug acceleration" causality="local" variability="continuous" initial="calculated" derivative="10" nominal="1"/>
+    <Float64 name="der(pressure)" valueReference="14" description="pressure rate" causality="local" variability="continuous" initial="calculated" derivative="11" nominal="1"/>
     <Float64 name="valve_flow" valueReference="15" description="valve flow lift*sqrt(pressure)" causality="output" variability="continuous" initial="calculated" nominal="0.01"/>
     <Int32 name="mode" valueReference="16" description="0 = flight (off the seat), 1 = stick (resting on the seat)" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="impact_count" valueReference="17" description="number of ordinary impacts so far" causality="output" variability="discrete" initial="calculated"/>

@@ -1,12 +1,16 @@
-//! The relief valve behind the FMI contract: binds the variable table's keys to the physics
-//! (`crate::model`) and the event loop (`crate::sim`). Model Exchange takes its transitions from
-//! `sim::events` (the same functions the native simulator uses); Co-Simulation runs the native
-//! `Simulator` itself.
+//! The thesis relief valve (dimensionless, `model.md`) behind the FMI contract: binds the
+//! variable table's keys ([`variables`]) to the physics (`crate::model`) and the event loop
+//! (`crate::sim`). Model Exchange takes its transitions from `sim::events` (the same functions
+//! the native simulator uses); Co-Simulation runs the native `Simulator` itself.
+
+pub mod variables;
 
 use serde::{Deserialize, Serialize};
 
-use super::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
-use super::variables::{self, Var, Variable};
+use self::variables::{DESCRIPTION, VARIABLES, Var, start};
+use crate::fmi::description::Description;
+use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
+use crate::fmi::variables::Variable;
 use crate::model::{
     LIFT, PRESSURE, ReliefValve, State, VELOCITY, ValveParams, flight, jacobian, params,
 };
@@ -174,17 +178,20 @@ impl ValveFmu {
 }
 
 impl FmiModel for ValveFmu {
-    const MODEL_IDENTIFIER: &'static str = "ReliefValve";
+    type Key = Var;
     const MODEL_VERSION: &'static str = env!("CARGO_PKG_VERSION");
     const NUMBER_OF_STATES: usize = NX;
     const NUMBER_OF_EVENT_INDICATORS: usize = NZ;
 
-    fn variables() -> &'static [Variable] {
-        variables::VARIABLES
+    fn variables() -> &'static [Variable<Var>] {
+        VARIABLES
+    }
+
+    fn description() -> &'static Description {
+        &DESCRIPTION
     }
 
     fn new(kind: Kind) -> Self {
-        let start = |key| variables::row(key).and_then(|v| v.start).unwrap_or(0.0);
         let params = ValveParams {
             kappa: start(Var::Kappa),
             beta: start(Var::Beta),
@@ -326,7 +333,7 @@ impl FmiModel for ValveFmu {
     }
 
     fn nominals(&self, x: &mut [f64]) {
-        for (slot, var) in x.iter_mut().zip(variables::states()) {
+        for (slot, var) in x.iter_mut().zip(crate::fmi::variables::states(VARIABLES)) {
             *slot = var.nominal.unwrap_or(1.0);
         }
     }
