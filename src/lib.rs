@@ -10,6 +10,8 @@
 //!   models only through a small interface;
 //! - [`components`]: the FMUs, one model adapter each (variable table, description, binding to
 //!   the physics), and the registry of them;
+//! - [`hydraulics`]: the valve in SI units, the scaling onto `model`, and the port forms for
+//!   circuits, over `model` and `sim`;
 //! - [`analysis`]: orbits, sections, bifurcation diagrams and the 1-D map, over `sim`.
 
 // The library is loaded into other people's processes (the FMU): no path of it may panic on
@@ -28,6 +30,7 @@
 pub mod analysis;
 pub mod components;
 pub mod fmi;
+pub mod hydraulics;
 pub mod model;
 pub mod sim;
 pub mod solver;

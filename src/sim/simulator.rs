@@ -324,6 +324,16 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
                 return Ok(Some(self.time));
             }
         }
+        if self.mode == Mode::Stick && self.model.release_indicator(&self.state) > 0.0 {
+            // On the seat with the release indicator already positive: a held input changed
+            // between calls (`set_model`), so the release is now, not at a crossing.
+            self.pending = None;
+            let transition = events::resolve_release(&self.model, self.time, &self.state);
+            self.apply(transition, observer)?;
+            if stop_at_event {
+                return Ok(Some(self.time));
+            }
+        }
         let mut steps = 0u64;
         loop {
             if self.pending.is_none() {

@@ -1,0 +1,156 @@
+//! The valve without its volume, for circuits (hydraulics.md §3.2 and §3.3), in the
+//! dimensionless variables of `model.md` (through [`super::scaling`]): a hybrid model of the
+//! 2-D mechanical state (lift, velocity) whose force comes from the inlet, held constant over a
+//! communication step.
+//!
+//! - **Pressure-driven** (§3.2): the inlet gives the pressure difference `y3 = (p − p_back)/p_ref`.
+//! - **TLM** (§3.3): the line end gives the wave variable `c` and the impedance `Zc`, and imposes
+//!   `p = c − Zc·Qv`; with `Qv = Cq·x·√p` this is the quadratic `s² + b·s − c = 0` in `s = √p`,
+//!   `b = Zc·Cq·x`, solved in closed form by [`tlm_pressure`]. Scaled: `c̃ = c/p_ref`,
+//!   `z̃ = Zc·q_ref/p_ref`, `b̃ = z̃·y1`.
+//!
+//! The flight, impact, stick and bypass equations are those of `crate::model`, evaluated at the
+//! 3-D valve state `(y1, y2, y3(inlet, y1))`: nothing is written twice.
+
+use serde::{Deserialize, Serialize};
+
+use crate::model::{
+    DomainError, LIFT, State, VELOCITY, ValveParams, bypass, flight, impact, stick,
+};
+use crate::sim::HybridModel;
+
+/// `p` of the TLM port (§3.3): the positive root `s = (−b + √(b² + 4c))/2` squared, computed
+/// as `s = 2c/(b + √(b² + 4c))` (the same number, without cancellation when `b² ≫ c`); `p = 0`
+/// when `c ≤ 0` (the valve cannot pull fluid out of the line).
+pub fn tlm_pressure(c: f64, b: f64) -> f64 {
+    if c <= 0.0 {
+        return 0.0;
+    }
+    let s = 2.0 * c / (b + (b * b + 4.0 * c).sqrt());
+    s * s
+}
+
+/// What drives the valve, dimensionless and held over a step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Inlet {
+    /// The pressure difference across the valve, `(p − p_back)/p_ref`.
+    Pressure(f64),
+    /// A line end: wave variable `c/p_ref` and impedance `Zc·q_ref/p_ref`.
+    Line { wave: f64, impedance: f64 },
+}
+
+impl Inlet {
+    /// The pressure `y3` the plug feels at lift `y1`.
+    pub fn pressure(&self, lift: f64) -> f64 {
+        match *self {
+            Inlet::Pressure(p) => p,
+            Inlet::Line { wave, impedance } => tlm_pressure(wave, impedance * lift.max(0.0)),
+        }
+    }
+}
+
+/// The valve at a port: its dimensionless parameters (κ, δ, r, ε of model.md; β and q do not
+/// enter) and its inlet.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PortValve {
+    pub params: ValveParams,
+    pub inlet: Inlet,
+}
+
+impl PortValve {
+    /// The 3-D valve state of model.md at the mechanical state `y`.
+    pub fn valve_state(&self, y: &State<2>) -> State<3> {
+        State::<3>::new(y[LIFT], y[VELOCITY], self.inlet.pressure(y[LIFT]))
+    }
+
+    /// The valve flow `y1·√y3` (dimensionless; times q_ref in SI).
+    pub fn valve_flow(&self, y: &State<2>) -> f64 {
+        flight::valve_flow(&self.valve_state(y))
+    }
+
+    /// The pressure `y3` at the inlet (dimensionless; times p_ref in SI).
+    pub fn pressure(&self, y: &State<2>) -> f64 {
+        self.inlet.pressure(y[LIFT])
+    }
+
+    fn accel(&self, y: &State<2>) -> f64 {
+        flight::acceleration(&self.params, &self.valve_state(y))
+    }
+}
+
+impl HybridModel<2> for PortValve {
+    fn flight_field(&self, y: &State<2>) -> State<2> {
+        State::<2>::new(y[VELOCITY], self.accel(y))
+    }
+
+    /// At rest on the seat.
+    fn stick_field(&self, _y: &State<2>) -> State<2> {
+        State::<2>::zeros()
+    }
+
+    fn acceleration(&self, y: &State<2>) -> f64 {
+        self.accel(y)
+    }
+
+    fn impact(&self, y: &State<2>) -> State<2> {
+        impact::impact(self.params.r, y)
+    }
+
+    fn bypass(&self, y: &State<2>) -> bypass::BypassVerdict<2> {
+        let p = &self.params;
+        bypass::decide(y, &self.flight_field(y), p.r, p.bypass_tolerance, |s| {
+            self.accel(s)
+        })
+    }
+
+    fn stick_state(&self, _y: &State<2>) -> State<2> {
+        State::<2>::zeros()
+    }
+
+    /// The free acceleration on the seat: the inlet pressure there (`c` for a line) minus δ.
+    fn release_indicator(&self, y: &State<2>) -> f64 {
+        stick::release_indicator(&self.params, &self.valve_state(y))
+    }
+
+    fn release_state(&self, _y: &State<2>) -> State<2> {
+        State::<2>::zeros()
+    }
+
+    fn check_state(&self, y: &State<2>) -> Result<(), DomainError> {
+        let d = |name, value, domain| {
+            Err(DomainError {
+                name,
+                value,
+                domain,
+            })
+        };
+        if !(y[LIFT].is_finite() && y[LIFT] >= 0.0) {
+            return d("lift", y[LIFT], "lift >= 0");
+        }
+        if !y[VELOCITY].is_finite() {
+            return d("velocity", y[VELOCITY], "finite");
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_tlm_pressure_solves_the_port_equation() {
+        for (c, b) in [(10.0, 0.0), (10.0, 0.3), (2.0, 50.0), (1e-3, 1e3)] {
+            let p = tlm_pressure(c, b);
+            // p = c − b·√p.
+            assert!((p + b * p.sqrt() - c).abs() <= 1e-12 * c, "c {c} b {b}");
+        }
+        // Where the textbook form does not cancel, the two agree.
+        for (c, b) in [(10.0f64, 0.3f64), (2.0, 1.0)] {
+            let s = (-b + (b * b + 4.0 * c).sqrt()) / 2.0;
+            assert!((tlm_pressure(c, b) - s * s).abs() <= 1e-13 * c);
+        }
+        assert_eq!(tlm_pressure(-1.0, 0.5), 0.0);
+        assert_eq!(tlm_pressure(4.0, 0.0), 4.0);
+    }
+}
