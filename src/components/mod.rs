@@ -20,11 +20,20 @@
 //!    `fmi_fuzz` (every adapter survives random calls) cover it from then on.
 
 pub mod relief_valve;
+pub mod relief_valve_port;
+pub mod relief_valve_si;
+pub mod si_variables;
+pub mod units;
 
 use crate::fmi::registry::{Adapter, adapter};
 
 /// The registry: every FMU of the shared library.
-pub const ADAPTERS: &[Adapter] = &[adapter::<relief_valve::ValveFmu>()];
+pub const ADAPTERS: &[Adapter] = &[
+    adapter::<relief_valve::ValveFmu>(),
+    adapter::<relief_valve_si::ValveSiFmu>(),
+    adapter::<relief_valve_port::PortFmu<relief_valve_port::PressureDriven>>(),
+    adapter::<relief_valve_port::PortFmu<relief_valve_port::Tlm>>(),
+];
 
 /// The adapter of a model identifier.
 pub fn by_identifier(identifier: &str) -> Option<&'static Adapter> {

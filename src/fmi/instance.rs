@@ -142,6 +142,9 @@ impl<M: FmiModel> Instance<M> {
 
     /// FMI 3.0 CS: what the importer said at instantiation.
     pub fn set_cosimulation_options(&mut self, event_mode_used: bool, early_return_allowed: bool) {
+        // An FMU without `hasEventMode` handles every event inside the step, whatever the
+        // importer asked for (the standard lets it ask only when the FMU declares it).
+        let event_mode_used = event_mode_used && M::description().capabilities.event_mode;
         self.event_mode_used = event_mode_used;
         self.early_return_allowed = early_return_allowed;
     }

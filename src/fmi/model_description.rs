@@ -13,7 +13,7 @@ use quick_xml::events::{BytesDecl, Event};
 use super::description::{Description, Unit};
 use super::logging::CATEGORIES;
 use super::model_interface::{FmiModel, Version};
-use super::variables::{Initial, Key, Role, VarType, Variable, index, vr};
+use super::variables::{Causality, Initial, Key, Role, VarType, Variable, index, vr};
 
 pub const FMI_VERSION: &str = "2.0";
 pub const FMI3_VERSION: &str = "3.0";
@@ -84,8 +84,9 @@ fn with_role<K: Key>(
     vars.iter().filter(|v| pick(v)).collect()
 }
 
+/// The outputs: every variable of causality output (states may be outputs too).
 fn outputs<K: Key>(vars: &'static [Variable<K>]) -> Vec<&'static Variable<K>> {
-    with_role(vars, |v| v.role == Role::Output)
+    with_role(vars, |v| v.causality == Causality::Output)
 }
 
 fn derivatives<K: Key>(vars: &'static [Variable<K>]) -> Vec<&'static Variable<K>> {
@@ -95,7 +96,9 @@ fn derivatives<K: Key>(vars: &'static [Variable<K>]) -> Vec<&'static Variable<K>
 /// Outputs, derivatives and calculated parameters computed at initialization.
 fn initial_unknowns<K: Key>(vars: &'static [Variable<K>]) -> Vec<&'static Variable<K>> {
     with_role(vars, |v| {
-        matches!(v.role, Role::Output | Role::Derivative(_)) && v.initial == Initial::Calculated
+        let computed = matches!(v.role, Role::Output | Role::Derivative(_))
+            || v.causality == Causality::CalculatedParameter;
+        computed && v.initial == Initial::Calculated
     })
 }
 

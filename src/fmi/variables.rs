@@ -358,6 +358,34 @@ pub const fn event_indicator<K: Copy>(
     }
 }
 
+/// A row with a unit (and optionally the display unit an importer shows by default).
+pub const fn with_unit<K: Copy>(
+    v: Variable<K>,
+    unit: &'static str,
+    display_unit: Option<&'static str>,
+) -> Variable<K> {
+    Variable {
+        unit: Some(unit),
+        display_unit,
+        ..v
+    }
+}
+
+/// A continuous state that is also an output (as the Reference FMUs' bouncing ball's height).
+pub const fn output_state<K: Copy>(
+    key: K,
+    name: &'static str,
+    vr: u32,
+    start: f64,
+    nominal: f64,
+    description: &'static str,
+) -> Variable<K> {
+    Variable {
+        causality: Causality::Output,
+        ..state(key, name, vr, start, nominal, description)
+    }
+}
+
 /// The row of a value reference of a type.
 pub fn lookup<K: Key>(
     vars: &'static [Variable<K>],

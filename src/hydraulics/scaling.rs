@@ -10,7 +10,7 @@
 //! The convention is `x_ref = x0/10`, so that δ = 10 as in the thesis and the bypass tolerance
 //! keeps its meaning; any other `x_ref` gives the same trajectories (the symmetry of §2).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::si_params::{PoppetValve, SiError, VolumeValve, validate_pump_flow};
 use crate::model::{DomainError, State, ValveParams};
@@ -19,7 +19,7 @@ use crate::model::{DomainError, State, ValveParams};
 pub const CONVENTIONAL_DELTA: f64 = 10.0;
 
 /// The reference scales of a valve.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Scales {
     /// Length scale x_ref [m].
     pub x_ref: f64,
@@ -151,7 +151,7 @@ pub fn to_dimensionless(
 
 /// What the reverse map needs besides the dimensionless point: the SI quantities that fix the
 /// scales (the damping, the volume and the pump flow follow from κ, β and q).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Physical {
     /// Spring precompression x0 [m].

@@ -153,10 +153,14 @@ class Library3:
         return list(out)
 
     def get_int(self, c, *names):
-        n = len(names)
-        out = (C.c_int32 * n)()
-        assert self.fmi3GetInt32(c, u32s(*[VR_INT[x] for x in names]), n, out, n) == OK, self.errors()
-        return list(out)
+        out = []
+        for x in names:
+            # The mode is an enumeration: FMI 3.0 reads it as Int64, the counters as Int32.
+            t, get = (C.c_int64, self.fmi3GetInt64) if x == "mode" else (C.c_int32, self.fmi3GetInt32)
+            v = (t * 1)()
+            assert get(c, u32s(VR_INT[x]), 1, v, 1) == OK, self.errors()
+            out.append(v[0])
+        return out
 
     def do_step(self, c, t, h):
         ev, term, early, last = C.c_bool(), C.c_bool(), C.c_bool(), C.c_double()

@@ -33,6 +33,7 @@ for c in (cs, me):
     assert call("fmi3SetFloat64", c, one, 1, f64s(0.02), 1) == OK
     assert call("fmi3SetFloat64", c, one, 1, f64s(0.02), 2) == ERROR
     assert call("fmi3SetInt32", c, u32s(VR_INT["mode"]), 1, (C.c_int32 * 1)(1), 1) == ERROR
+    assert call("fmi3SetInt64", c, u32s(VR_INT["mode"]), 1, (C.c_int64 * 1)(1), 1) == ERROR
     assert call("fmi3ExitInitializationMode", c) == OK
 # Every getter and setter of a type without variables: an error for any reference, OK for none.
 import ctypes
@@ -68,7 +69,11 @@ assert call("fmi3UpdateDiscreteStates", cs, *(C.byref(x) for x in (b1, b2, b3, b
 assert call("fmi3EnterStepMode", cs) == OK
 r = (C.c_double * 3)(); i = (C.c_int32 * 1)()
 assert call("fmi3GetFloat64", cs, u32s(VR["pressure"]), 1, r, 1) == OK and r[0] == 10.0
-assert call("fmi3GetInt32", cs, u32s(VR_INT["mode"]), 1, i, 1) == OK and i[0] == 0
+# The mode is an enumeration: Int64 in FMI 3.0, not Int32.
+i64 = (C.c_int64 * 1)()
+assert call("fmi3GetInt64", cs, u32s(VR_INT["mode"]), 1, i64, 1) == OK and i64[0] == 0
+assert call("fmi3GetInt32", cs, u32s(VR_INT["mode"]), 1, i, 1) == ERROR
+assert call("fmi3GetInt32", cs, u32s(VR_INT["impact_count"]), 1, i, 1) == OK and i[0] == 0
 n = C.c_size_t()
 assert call("fmi3GetNumberOfVariableDependencies", cs, VR["der(pressure)"], C.byref(n)) == OK and n.value == 3
 ed, ind, ei, kinds = (C.c_size_t * 3)(), (C.c_uint32 * 3)(), (C.c_size_t * 3)(), (C.c_int * 3)()

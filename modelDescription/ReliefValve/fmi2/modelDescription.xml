@@ -1,7 +1,15 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ReliefValve" guid="{0b5d2769-d69e-3345-20e0-de68eca5465a}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="ReliefValve" guid="{c7c085b1-5133-b193-26f8-44e2d74f9fd3}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="ReliefValve" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="ReliefValve" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canHandleVariableCommunicationStepSize="true"/>
+  <TypeDefinitions>
+    <SimpleType name="Mode" description="where the plug is">
+      <Enumeration>
+        <Item name="flight" value="0" description="off the seat"/>
+        <Item name="stick" value="1" description="resting on the seat"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Impacts, bypasses, releases and the steps that contain them"/>
     <Category name="logStatusWarning" description="Calls that return a warning"/>
@@ -59,8 +67,8 @@
     <ScalarVariable name="valve_flow" valueReference="15" description="valve flow lift*sqrt(pressure)" causality="output" variability="continuous" initial="calculated">
       <Real nominal="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="mode" valueReference="16" description="0 = flight (off the seat), 1 = stick (resting on the seat)" causality="output" variability="discrete" initial="calculated">
-      <Integer/>
+    <ScalarVariable name="mode" valueReference="16" description="flight (off the seat) or stick (resting on the seat)" causality="output" variability="discrete" initial="calculated">
+      <Enumeration declaredType="Mode"/>
     </ScalarVariable>
     <ScalarVariable name="impact_count" valueReference="17" description="number of ordinary impacts so far" causality="output" variability="discrete" initial="calculated">
       <Integer/>

@@ -1,7 +1,13 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ReliefValve" instantiationToken="{4b5f17a4-ca29-d12a-2f7d-a92e56376fc1}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ReliefValve" instantiationToken="{73de4ef1-febb-117a-d9e2-be1bcbef1af7}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="ReliefValve" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="ReliefValve" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" canHandleVariableCommunicationStepSize="true" hasEventMode="true" mightReturnEarlyFromDoStep="true"/>
+  <TypeDefinitions>
+    <EnumerationType name="Mode" description="where the plug is">
+      <Item name="flight" value="0" description="off the seat"/>
+      <Item name="stick" value="1" description="resting on the seat"/>
+    </EnumerationType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Impacts, bypasses, releases and the steps that contain them"/>
     <Category name="logStatusWarning" description="Calls that return a warning"/>
@@ -27,7 +33,7 @@
     <Float64 name="der(velocity)" valueReference="13" description="plug acceleration" causality="local" variability="continuous" initial="calculated" derivative="10" nominal="1"/>
     <Float64 name="der(pressure)" valueReference="14" description="pressure rate" causality="local" variability="continuous" initial="calculated" derivative="11" nominal="1"/>
     <Float64 name="valve_flow" valueReference="15" description="valve flow lift*sqrt(pressure)" causality="output" variability="continuous" initial="calculated" nominal="0.01"/>
-    <Int32 name="mode" valueReference="16" description="0 = flight (off the seat), 1 = stick (resting on the seat)" causality="output" variability="discrete" initial="calculated"/>
+    <Enumeration name="mode" valueReference="16" description="flight (off the seat) or stick (resting on the seat)" causality="output" variability="discrete" initial="calculated" declaredType="Mode"/>
     <Int32 name="impact_count" valueReference="17" description="number of ordinary impacts so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="bypass_count" valueReference="18" description="number of chatter bypasses so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="release_count" valueReference="19" description="number of releases from the seat so far" causality="output" variability="discrete" initial="calculated"/>

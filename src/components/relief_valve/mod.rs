@@ -144,7 +144,7 @@ impl ValveFmu {
     }
 
     /// Takes a transition of `sim::events` (ME event update).
-    fn take(&mut self, transition: events::Transition<3>, outcome: &mut EventOutcome) {
+    fn take(&mut self, transition: events::Transition<3>, taken: &mut Vec<Event<3>>) {
         let e = transition.event;
         *self.counts.of_kind(e.kind) += 1;
         self.mode = transition.mode;
@@ -155,7 +155,7 @@ impl ValveFmu {
         } else {
             self.scale = 1.0;
         }
-        outcome.messages.push(describe(&e));
+        taken.push(e);
     }
 
     /// The counts before the events of `events` (all at one instant), from the counts after them.
@@ -174,6 +174,92 @@ impl ValveFmu {
             self.mode = sim.mode();
             self.counts = sim.counts();
         }
+    }
+
+    /// The event update of Model Exchange (and of FMI 3.0 CS event mode): whether the states
+    /// jumped, and the events taken (for the caller to describe in its units).
+    pub fn update(&mut self, time: f64) -> Result<(bool, Vec<Event<3>>), ModelError> {
+        if self.kind == Kind::CoSimulation {
+            // FMI 3.0 CS event mode: the simulator took the transitions at the early return;
+            // handling the events makes them visible.
+            let Some(left) = self.left_limit.take() else {
+                return Ok((false, Vec::new()));
+            };
+            let changed = left
+                .y
+                .iter()
+                .zip(self.y.iter())
+                .any(|(a, b)| a.to_bits() != b.to_bits());
+            return Ok((changed, Vec::new()));
+        }
+        let before = self.y;
+        let mut taken = Vec::new();
+        let policy = ImpactPolicy::default();
+        // At most: impact or bypass, then release (bounded: each transition changes the mode
+        // or leaves the plug on the seat moving up).
+        for _ in 0..4 {
+            let valve = self.valve();
+            let (lift, v) = (self.y[LIFT], self.y[VELOCITY]);
+            match self.mode {
+                Mode::Flight if lift < 0.0 || (lift == 0.0 && v < 0.0) => {
+                    // At or past the seat (an importer's integrator overshoots): resolve the
+                    // impact at the seat; the plug never stays below it.
+                    let t = events::resolve_impact(&valve, &policy, time, &self.y);
+                    self.take(t, &mut taken);
+                }
+                Mode::Stick if valve.release_indicator(&self.y) >= 0.0 => {
+                    let t = events::resolve_release(&valve, time, &self.y);
+                    self.take(t, &mut taken);
+                }
+                _ => break,
+            }
+        }
+        valve_check(&self.valve(), &self.y)?;
+        let changed = self
+            .y
+            .iter()
+            .zip(before.iter())
+            .any(|(a, b)| a.to_bits() != b.to_bits());
+        Ok((changed, taken))
+    }
+
+    /// A Co-Simulation step to `to` (or to the first event instant, with `stop_at_event`):
+    /// the events of the step and, when it stopped early, the event time.
+    pub fn step(
+        &mut self,
+        to: f64,
+        stop_at_event: bool,
+    ) -> Result<(Vec<Event<3>>, Option<f64>), ModelError> {
+        // Events not handled in Event Mode before the next step count as handled.
+        self.left_limit = None;
+        let params = self.params;
+        let Some(sim) = self.sim.as_mut() else {
+            return Err(ModelError("the simulator is not initialized".into()));
+        };
+        // An input set between steps (equal values change nothing: see `set_model`).
+        sim.set_model(ReliefValve { params });
+        let mut seen = StepEvents::default();
+        let result = if stop_at_event {
+            sim.advance_to_event(to, &mut seen)
+        } else {
+            sim.advance_to(to, &mut seen).map(|()| None)
+        };
+        self.sync_from_sim();
+        let event_time = result?;
+        if let (Some(_), Some(first)) = (event_time, seen.events.first()) {
+            // The left limit: the state reached at the event time, before its transitions (all
+            // of this instant: the step stopped right after them).
+            self.left_limit = Some(LeftLimit {
+                y: first.before,
+                mode: if first.kind == EventKind::Release {
+                    Mode::Stick
+                } else {
+                    Mode::Flight
+                },
+                counts: self.counts_before(&seen.events),
+            });
+        }
+        Ok((seen.events, event_time))
     }
 }
 
@@ -245,10 +331,7 @@ impl FmiModel for ValveFmu {
     fn get_integer(&self, key: Var) -> Result<i32, ModelError> {
         let (_, mode, counts) = self.visible();
         Ok(match key {
-            Var::Mode => match mode {
-                Mode::Flight => 0,
-                Mode::Stick => 1,
-            },
+            Var::Mode => crate::components::units::mode_value(mode),
             Var::ImpactCount => saturating_i32(counts.impacts),
             Var::BypassCount => saturating_i32(counts.bypasses),
             Var::ReleaseCount => saturating_i32(counts.releases),
@@ -350,50 +433,11 @@ impl FmiModel for ValveFmu {
     }
 
     fn event_update(&mut self, time: f64) -> Result<EventOutcome, ModelError> {
-        if self.kind == Kind::CoSimulation {
-            // FMI 3.0 CS event mode: the simulator took the transitions at the early return;
-            // handling the events makes them visible.
-            let Some(left) = self.left_limit.take() else {
-                return Ok(EventOutcome::default());
-            };
-            return Ok(EventOutcome {
-                states_changed: left
-                    .y
-                    .iter()
-                    .zip(self.y.iter())
-                    .any(|(a, b)| a.to_bits() != b.to_bits()),
-                messages: Vec::new(),
-            });
-        }
-        let before = self.y;
-        let mut outcome = EventOutcome::default();
-        let policy = ImpactPolicy::default();
-        // At most: impact or bypass, then release (bounded: each transition changes the mode
-        // or leaves the plug on the seat moving up).
-        for _ in 0..4 {
-            let valve = self.valve();
-            let (lift, v) = (self.y[LIFT], self.y[VELOCITY]);
-            match self.mode {
-                Mode::Flight if lift < 0.0 || (lift == 0.0 && v < 0.0) => {
-                    // At or past the seat (an importer's integrator overshoots): resolve the
-                    // impact at the seat; the plug never stays below it.
-                    let t = events::resolve_impact(&valve, &policy, time, &self.y);
-                    self.take(t, &mut outcome);
-                }
-                Mode::Stick if valve.release_indicator(&self.y) >= 0.0 => {
-                    let t = events::resolve_release(&valve, time, &self.y);
-                    self.take(t, &mut outcome);
-                }
-                _ => break,
-            }
-        }
-        valve_check(&self.valve(), &self.y)?;
-        outcome.states_changed = self
-            .y
-            .iter()
-            .zip(before.iter())
-            .any(|(a, b)| a.to_bits() != b.to_bits());
-        Ok(outcome)
+        let (states_changed, events) = self.update(time)?;
+        Ok(EventOutcome {
+            states_changed,
+            messages: events.iter().map(describe).collect(),
+        })
     }
 
     fn directional_derivative(
@@ -460,37 +504,9 @@ impl FmiModel for ValveFmu {
         to: f64,
         stop_at_event: bool,
     ) -> Result<StepOutcome, ModelError> {
-        // Events not handled in Event Mode before the next step count as handled.
-        self.left_limit = None;
-        let params = self.params;
-        let Some(sim) = self.sim.as_mut() else {
-            return Err(ModelError("the simulator is not initialized".into()));
-        };
-        // An input set between steps (equal values change nothing: see `set_model`).
-        sim.set_model(ReliefValve { params });
-        let mut seen = StepEvents::default();
-        let result = if stop_at_event {
-            sim.advance_to_event(to, &mut seen)
-        } else {
-            sim.advance_to(to, &mut seen).map(|()| None)
-        };
-        self.sync_from_sim();
-        let event_time = result?;
-        if let (Some(_), Some(first)) = (event_time, seen.events.first()) {
-            // The left limit: the state reached at the event time, before its transitions (all
-            // of this instant: the step stopped right after them).
-            self.left_limit = Some(LeftLimit {
-                y: first.before,
-                mode: if first.kind == EventKind::Release {
-                    Mode::Stick
-                } else {
-                    Mode::Flight
-                },
-                counts: self.counts_before(&seen.events),
-            });
-        }
+        let (events, event_time) = self.step(to, stop_at_event)?;
         Ok(StepOutcome {
-            events: seen.events.iter().map(describe).collect(),
+            events: events.iter().map(describe).collect(),
             event_time,
         })
     }

@@ -1,9 +1,11 @@
 //! The thesis valve FMU's variables (dimensionless, `model.md`): its one table and its
 //! description. Defaults come from the physics and the solver, where they are written once.
 
+use crate::components::units::MODE;
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::variables::{
-    self, Variable, counter, derivative, event_indicator, input, parameter, state, time,
+    self, Variable, counter, derivative, enumeration, event_indicator, input, parameter, state,
+    time,
 };
 use crate::model::ValveParams;
 use crate::solver::Tolerances;
@@ -146,11 +148,12 @@ pub const VARIABLES: &[Variable<Var>] = &[
             "valve flow lift*sqrt(pressure)",
         )
     },
-    counter(
+    enumeration(
         Var::Mode,
         "mode",
         16,
-        "0 = flight (off the seat), 1 = stick (resting on the seat)",
+        MODE.name,
+        "flight (off the seat) or stick (resting on the seat)",
     ),
     counter(
         Var::ImpactCount,
@@ -198,7 +201,7 @@ pub const DESCRIPTION: Description = Description {
         step_size: 1e-3,
     },
     units: &[],
-    enumerations: &[],
+    enumerations: &[MODE],
 };
 
 /// The row of a key.

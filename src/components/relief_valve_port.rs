@@ -1,0 +1,455 @@
+//! The valve at a circuit port, without a volume (hydraulics.md §3.2 and §3.3), as two
+//! Co-Simulation FMUs over one adapter: the inputs are held over each communication step and
+//! the valve runs as `crate::hydraulics::PortValve` on the native simulator (events and chatter
+//! bypass on the 2-D state (x, v)).
+//!
+//! - `ReliefValvePressure`: inputs inlet pressure and back pressure [Pa]; outputs valve flow
+//!   [m³/s], lift [m], velocity [m/s], mode.
+//! - `ReliefValveTLM`: inputs the wave variable c [Pa] and the characteristic impedance Zc
+//!   [Pa·s/m³] of a line end; outputs the port pressure p = c − Zc·Qv [Pa] and the valve flow.
+
+use std::marker::PhantomData;
+
+use serde::{Deserialize, Serialize};
+
+use super::relief_valve::sim_options;
+use super::si_variables::{self as si, SiVar};
+use super::units::{MODE, SI_UNITS, mode_value};
+use crate::fmi::description::{Capabilities, Description, Experiment};
+use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
+use crate::fmi::variables::{self, Role, Variable};
+use crate::hydraulics::si_params::{SiError, validate_impedance, validate_pressure};
+use crate::hydraulics::{Inlet, PoppetValve, PortValve, Scales, scaling};
+use crate::model::{State, ValveParams};
+use crate::sim::{Counts, Event, Mode, Simulator};
+
+/// What distinguishes the two port FMUs: their table, description and how the two inputs
+/// drive the valve.
+pub trait PortForm: Clone + Send + 'static {
+    const VARIABLES: &'static [Variable<SiVar>];
+    const DESCRIPTION: Description;
+    /// The two inputs, in the order of [`PortForm::inlet`]'s argument.
+    const INPUTS: [SiVar; 2];
+    /// The dimensionless inlet of the SI inputs.
+    fn inlet(inputs: &[f64; 2], scales: &Scales) -> Inlet;
+    /// Checks an input value.
+    fn check_input(key: SiVar, value: f64) -> Result<(), SiError>;
+}
+
+/// The pressure-driven valve (hydraulics.md §3.2).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PressureDriven;
+
+/// The TLM valve (hydraulics.md §3.3).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Tlm;
+
+/// Lift and velocity as plain outputs (the Co-Simulation FMUs expose no continuous states),
+/// with start values.
+const LIFT: Variable<SiVar> = Variable {
+    role: Role::Output,
+    ..si::LIFT
+};
+const VELOCITY: Variable<SiVar> = Variable {
+    role: Role::Output,
+    ..si::VELOCITY
+};
+
+const COMMON_EXPERIMENT: Experiment = Experiment {
+    start_time: 0.0,
+    stop_time: 0.05,
+    tolerance: 1e-10,
+    step_size: 1e-5,
+};
+
+const CS_ONLY: Capabilities = Capabilities {
+    model_exchange: false,
+    co_simulation: true,
+    directional_derivatives: false,
+    event_mode: false,
+};
+
+/// The parameter and calculated rows both port FMUs have (no volume: no β).
+macro_rules! port_table {
+    ($($rows:expr),* $(,)?) => {
+        &[
+            si::TIME,
+            si::MASS,
+            si::STIFFNESS,
+            si::DAMPING,
+            si::SET_PRESSURE,
+            si::SEAT_DIAMETER,
+            si::DISCHARGE_COEFFICIENT,
+            si::DENSITY,
+            si::RESTITUTION,
+            si::BYPASS_TOLERANCE,
+            si::RTOL,
+            si::ATOL,
+            si::KAPPA,
+            si::DELTA,
+            si::R,
+            si::T_REF,
+            si::X_REF,
+            si::P_REF,
+            si::Q_REF,
+            si::PRECOMPRESSION,
+            $($rows,)*
+            LIFT,
+            VELOCITY,
+            si::MODE_ROW,
+            si::IMPACT_COUNT,
+            si::BYPASS_COUNT,
+            si::RELEASE_COUNT,
+        ]
+    };
+}
+
+impl PortForm for PressureDriven {
+    const VARIABLES: &'static [Variable<SiVar>] = port_table![
+        si::si_input(
+            SiVar::InletPressure,
+            "inlet_pressure",
+            31,
+            0.0,
+            "Pa",
+            "bar",
+            "pressure at the valve inlet, held over each step",
+        ),
+        si::si_input(
+            SiVar::BackPressure,
+            "back_pressure",
+            32,
+            0.0,
+            "Pa",
+            "bar",
+            "pressure at the valve outlet, held over each step",
+        ),
+        si::si_output(
+            SiVar::ValveFlow,
+            "valve_flow",
+            50,
+            &[SiVar::Lift, SiVar::InletPressure, SiVar::BackPressure],
+            "m3/s",
+            "l/min",
+            "valve flow Qv = Cq*x*sqrt(p - p_back) (none backwards)",
+        ),
+    ];
+    const DESCRIPTION: Description = Description {
+        model_name: "ReliefValvePressure",
+        model_identifier: "ReliefValvePressure",
+        description: "Direct spring-loaded relief valve driven by its inlet and back pressure (SI; Co-Simulation, inputs held over a step): valve flow, lift and mode out",
+        capabilities: CS_ONLY,
+        default_experiment: COMMON_EXPERIMENT,
+        units: SI_UNITS,
+        enumerations: &[MODE],
+    };
+    const INPUTS: [SiVar; 2] = [SiVar::InletPressure, SiVar::BackPressure];
+
+    fn inlet(inputs: &[f64; 2], scales: &Scales) -> Inlet {
+        Inlet::Pressure((inputs[0] - inputs[1]) / scales.p_ref)
+    }
+
+    fn check_input(key: SiVar, value: f64) -> Result<(), SiError> {
+        let name = if key == SiVar::InletPressure {
+            "inlet_pressure"
+        } else {
+            "back_pressure"
+        };
+        validate_pressure(name, value)
+    }
+}
+
+impl PortForm for Tlm {
+    const VARIABLES: &'static [Variable<SiVar>] = port_table![
+        si::si_input(
+            SiVar::Wave,
+            "wave",
+            33,
+            0.0,
+            "Pa",
+            "bar",
+            "wave variable c of the line end, held over each step",
+        ),
+        variables::with_unit(
+            variables::input(
+                SiVar::Impedance,
+                "impedance",
+                34,
+                2.5e9,
+                "characteristic impedance Zc = rho*a/Ap of the line end (>= 0; illustrative: water, a = 1250 m/s, 25 mm bore)",
+            ),
+            "Pa.s/m3",
+            None,
+        ),
+        si::si_output(
+            SiVar::Pressure,
+            "pressure",
+            42,
+            &[SiVar::Lift, SiVar::Wave, SiVar::Impedance],
+            "Pa",
+            "bar",
+            "pressure at the port p = c - Zc*Qv",
+        ),
+        si::si_output(
+            SiVar::ValveFlow,
+            "valve_flow",
+            50,
+            &[SiVar::Lift, SiVar::Wave, SiVar::Impedance],
+            "m3/s",
+            "l/min",
+            "valve flow Qv = Cq*x*sqrt(p), out of the line",
+        ),
+    ];
+    const DESCRIPTION: Description = Description {
+        model_name: "ReliefValveTLM",
+        model_identifier: "ReliefValveTLM",
+        description: "Direct spring-loaded relief valve at the end of a transmission line (SI; Co-Simulation, wave variable and impedance held over a step): port pressure and valve flow out",
+        capabilities: CS_ONLY,
+        default_experiment: COMMON_EXPERIMENT,
+        units: SI_UNITS,
+        enumerations: &[MODE],
+    };
+    const INPUTS: [SiVar; 2] = [SiVar::Wave, SiVar::Impedance];
+
+    fn inlet(inputs: &[f64; 2], scales: &Scales) -> Inlet {
+        Inlet::Line {
+            wave: inputs[0] / scales.p_ref,
+            impedance: inputs[1] * scales.q_ref / scales.p_ref,
+        }
+    }
+
+    fn check_input(key: SiVar, value: f64) -> Result<(), SiError> {
+        if key == SiVar::Wave {
+            validate_pressure("wave", value)
+        } else {
+            validate_impedance(value)
+        }
+    }
+}
+
+/// A port valve FMU: the SI parameters, the held inputs, and the simulator of the scaled valve.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct PortFmu<F: PortForm> {
+    valve: PoppetValve,
+    inputs: [f64; 2],
+    rtol: f64,
+    atol: f64,
+    /// The SI state (lift, velocity): start values until initialized, then the simulator's.
+    y: [f64; 2],
+    mode: Mode,
+    counts: Counts,
+    sim: Option<Simulator<PortValve, 2>>,
+    #[serde(skip)]
+    form: PhantomData<F>,
+}
+
+impl<F: PortForm> PortFmu<F> {
+    fn scales(&self) -> Scales {
+        Scales::of(&self.valve)
+    }
+
+    /// The scaled valve with the current inputs.
+    fn model(&self) -> PortValve {
+        let scales = self.scales();
+        let (kappa, delta) = scaling::valve_groups(&self.valve, &scales);
+        PortValve {
+            params: ValveParams {
+                kappa,
+                delta,
+                r: self.valve.restitution,
+                bypass_tolerance: self.valve.bypass_tolerance,
+                // β and q do not enter a port valve.
+                ..ValveParams::DEFAULT
+            },
+            inlet: F::inlet(&self.inputs, &scales),
+        }
+    }
+
+    fn scaled_state(&self) -> State<2> {
+        let s = self.scales();
+        State::<2>::new(self.y[0] / s.x_ref, self.y[1] / s.v_ref())
+    }
+
+    fn describe(&self, e: &Event<2>) -> String {
+        let s = self.scales();
+        format!(
+            "{} at t = {:.17e}: ({:e} m, {:e} m/s) -> ({:e} m, {:e} m/s)",
+            e.kind.name(),
+            e.time * s.t_ref,
+            e.before[0] * s.x_ref,
+            e.before[1] * s.v_ref(),
+            e.after[0] * s.x_ref,
+            e.after[1] * s.v_ref()
+        )
+    }
+
+    fn sync_from_sim(&mut self) {
+        let s = self.scales();
+        if let Some(sim) = &self.sim {
+            let y = sim.state();
+            self.y = [y[0] * s.x_ref, y[1] * s.v_ref()];
+            self.mode = sim.mode();
+            self.counts = sim.counts();
+        }
+    }
+}
+
+fn saturating_i32(n: u64) -> i32 {
+    i32::try_from(n).unwrap_or(i32::MAX)
+}
+
+impl<F: PortForm> FmiModel for PortFmu<F> {
+    type Key = SiVar;
+    const MODEL_VERSION: &'static str = env!("CARGO_PKG_VERSION");
+    const NUMBER_OF_STATES: usize = 0;
+    const NUMBER_OF_EVENT_INDICATORS: usize = 0;
+
+    fn variables() -> &'static [Variable<SiVar>] {
+        F::VARIABLES
+    }
+
+    fn description() -> &'static Description {
+        &F::DESCRIPTION
+    }
+
+    fn new(_kind: Kind) -> Self {
+        let start = |key| variables::start(F::VARIABLES, key);
+        Self {
+            valve: PoppetValve::EXAMPLE,
+            inputs: [start(F::INPUTS[0]), start(F::INPUTS[1])],
+            rtol: start(SiVar::Rtol),
+            atol: start(SiVar::Atol),
+            y: [start(SiVar::Lift), start(SiVar::Velocity)],
+            mode: Mode::Flight,
+            counts: Counts::default(),
+            sim: None,
+            form: PhantomData,
+        }
+    }
+
+    fn get_real(&self, key: SiVar) -> Result<f64, ModelError> {
+        let s = self.scales();
+        let value = match key {
+            SiVar::Lift => Some(self.y[0]),
+            SiVar::Velocity => Some(self.y[1]),
+            SiVar::ValveFlow => Some(self.model().valve_flow(&self.scaled_state()) * s.q_ref),
+            SiVar::Pressure => Some(self.model().pressure(&self.scaled_state()) * s.p_ref),
+            SiVar::Rtol => Some(self.rtol),
+            SiVar::Atol => Some(self.atol),
+            k if k == F::INPUTS[0] => Some(self.inputs[0]),
+            k if k == F::INPUTS[1] => Some(self.inputs[1]),
+            _ => si::valve_parameter(&self.valve, key)
+                .or_else(|| si::calculated(&self.valve, None, key)),
+        };
+        value.ok_or_else(|| ModelError(format!("{key:?} is not a Real of this FMU")))
+    }
+
+    fn get_integer(&self, key: SiVar) -> Result<i32, ModelError> {
+        Ok(match key {
+            SiVar::Mode => mode_value(self.mode),
+            SiVar::ImpactCount => saturating_i32(self.counts.impacts),
+            SiVar::BypassCount => saturating_i32(self.counts.bypasses),
+            SiVar::ReleaseCount => saturating_i32(self.counts.releases),
+            _ => return Err(ModelError(format!("{key:?} is not an Integer"))),
+        })
+    }
+
+    fn set_real(&mut self, key: SiVar, value: f64) -> Result<(), ModelError> {
+        if let Some(i) = F::INPUTS.iter().position(|k| *k == key) {
+            F::check_input(key, value)?;
+            self.inputs[i] = value;
+            return Ok(());
+        }
+        match key {
+            SiVar::Rtol | SiVar::Atol => {
+                si::set_tolerance(&mut self.rtol, &mut self.atol, key, value)
+            }
+            SiVar::Lift if value < 0.0 => Err(ModelError::from(SiError {
+                name: "lift",
+                value,
+                unit: "m",
+                domain: "lift >= 0 m",
+            })),
+            SiVar::Lift => {
+                self.y[0] = value;
+                Ok(())
+            }
+            SiVar::Velocity => {
+                self.y[1] = value;
+                Ok(())
+            }
+            _ if si::set_valve_parameter(&mut self.valve, key, value)? => Ok(()),
+            _ => Err(ModelError(format!("{key:?} cannot be set"))),
+        }
+    }
+
+    fn set_integer(&mut self, key: SiVar, _value: i32) -> Result<(), ModelError> {
+        Err(ModelError(format!("{key:?} cannot be set")))
+    }
+
+    fn initialize(&mut self, time: f64) -> Result<(), ModelError> {
+        self.valve.validate()?;
+        let t_ref = self.scales().t_ref;
+        let sim = Simulator::new(
+            self.model(),
+            time / t_ref,
+            self.scaled_state(),
+            sim_options(self.rtol, self.atol),
+        )?;
+        self.sim = Some(sim);
+        self.sync_from_sim();
+        Ok(())
+    }
+
+    // No Model Exchange (the description declares none; the registry refuses it).
+    fn continuous_states(&self, _x: &mut [f64]) {}
+
+    fn set_continuous_states(&mut self, _x: &[f64]) -> Result<(), ModelError> {
+        Ok(())
+    }
+
+    fn nominals(&self, _x: &mut [f64]) {}
+
+    fn derivatives(&self, _dx: &mut [f64]) {}
+
+    fn event_indicators(&self, _z: &mut [f64]) {}
+
+    fn event_update(&mut self, _time: f64) -> Result<EventOutcome, ModelError> {
+        Ok(EventOutcome::default())
+    }
+
+    fn directional_derivative(
+        &self,
+        _unknowns: &[SiVar],
+        _knowns: &[SiVar],
+        _seed: &[f64],
+        _out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        Err(ModelError(
+            "directional derivatives are not provided".into(),
+        ))
+    }
+
+    fn do_step(
+        &mut self,
+        _from: f64,
+        to: f64,
+        _stop_at_event: bool,
+    ) -> Result<StepOutcome, ModelError> {
+        let (model, t_ref) = (self.model(), self.scales().t_ref);
+        let Some(sim) = self.sim.as_mut() else {
+            return Err(ModelError("the simulator is not initialized".into()));
+        };
+        // The inputs of this step (equal ones change nothing: see `set_model`).
+        sim.set_model(model);
+        let mut events: Vec<Event<2>> = Vec::new();
+        let result = sim.advance_to(to / t_ref, &mut events);
+        self.sync_from_sim();
+        result?;
+        Ok(StepOutcome {
+            events: events.iter().map(|e| self.describe(e)).collect(),
+            event_time: None,
+        })
+    }
+}

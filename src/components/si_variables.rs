@@ -1,0 +1,448 @@
+//! What the SI FMUs share: one key enum for all of them, the rows of their common variables
+//! (the valve's physical parameters, the calculated groups and scales, the mechanical outputs)
+//! with their units, and the binding of those keys to `crate::hydraulics::PoppetValve`. Each
+//! FMU's table picks its rows from here; a key has the same value reference in every SI FMU.
+//!
+//! Defaults are the worked example of hydraulics.md §2 (illustrative, not from a data sheet).
+
+use crate::fmi::model_interface::ModelError;
+use crate::fmi::variables::{
+    Variable, calculated_parameter, counter, enumeration, input, output, output_state, parameter,
+    time, with_unit,
+};
+use crate::hydraulics::scaling::{self, Scales};
+use crate::hydraulics::{PoppetValve, VolumeValve};
+use crate::solver::Tolerances;
+
+use super::units::MODE;
+
+/// Every quantity of an SI FMU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SiVar {
+    Time,
+    Mass,
+    Stiffness,
+    Damping,
+    SetPressure,
+    SeatDiameter,
+    DischargeCoefficient,
+    Density,
+    Restitution,
+    BypassTolerance,
+    BulkModulus,
+    Volume,
+    Rtol,
+    Atol,
+    Kappa,
+    Delta,
+    Beta,
+    R,
+    TRef,
+    XRef,
+    PRef,
+    QRef,
+    Precompression,
+    PumpFlow,
+    InletPressure,
+    BackPressure,
+    Wave,
+    Impedance,
+    Lift,
+    Velocity,
+    Pressure,
+    DerLift,
+    DerVelocity,
+    DerPressure,
+    ValveFlow,
+    Q,
+    Mode,
+    ImpactCount,
+    BypassCount,
+    ReleaseCount,
+    ImpactIndicator,
+    ReleaseIndicator,
+}
+
+const EX: PoppetValve = PoppetValve::EXAMPLE;
+const EXV: VolumeValve = VolumeValve::EXAMPLE;
+const T: Tolerances = Tolerances::DEFAULT;
+
+const fn si(v: Variable<SiVar>, unit: &'static str) -> Variable<SiVar> {
+    with_unit(v, unit, None)
+}
+
+const fn shown(v: Variable<SiVar>, unit: &'static str, display: &'static str) -> Variable<SiVar> {
+    with_unit(v, unit, Some(display))
+}
+
+pub const TIME: Variable<SiVar> = si(time(SiVar::Time, 0), "s");
+
+// The valve's parameters (hydraulics.md §1).
+pub const MASS: Variable<SiVar> = si(
+    parameter(
+        SiVar::Mass,
+        "mass",
+        1,
+        EX.mass,
+        "moving mass m: plug plus about a third of the spring (> 0; illustrative)",
+    ),
+    "kg",
+);
+pub const STIFFNESS: Variable<SiVar> = si(
+    parameter(
+        SiVar::Stiffness,
+        "stiffness",
+        2,
+        EX.stiffness,
+        "spring stiffness k (> 0; illustrative)",
+    ),
+    "N/m",
+);
+pub const DAMPING: Variable<SiVar> = si(
+    parameter(
+        SiVar::Damping,
+        "damping",
+        3,
+        EX.damping,
+        "viscous damping c (>= 0; illustrative: gives kappa = 1.25)",
+    ),
+    "N.s/m",
+);
+pub const SET_PRESSURE: Variable<SiVar> = shown(
+    parameter(
+        SiVar::SetPressure,
+        "set_pressure",
+        4,
+        EX.set_pressure,
+        "set pressure p_set = k*x0/A (> 0; illustrative)",
+    ),
+    "Pa",
+    "bar",
+);
+pub const SEAT_DIAMETER: Variable<SiVar> = shown(
+    parameter(
+        SiVar::SeatDiameter,
+        "seat_diameter",
+        5,
+        EX.seat_diameter,
+        "seat diameter D; the pressure acts on A = pi*D^2/4 (> 0; illustrative)",
+    ),
+    "m",
+    "mm",
+);
+pub const DISCHARGE_COEFFICIENT: Variable<SiVar> = si(
+    parameter(
+        SiVar::DischargeCoefficient,
+        "discharge_coefficient",
+        6,
+        EX.discharge_coefficient,
+        "discharge coefficient Cd of the annular curtain (0 < Cd <= 1; illustrative)",
+    ),
+    "1",
+);
+pub const DENSITY: Variable<SiVar> = si(
+    parameter(
+        SiVar::Density,
+        "density",
+        7,
+        EX.density,
+        "fluid density rho (> 0; water)",
+    ),
+    "kg/m3",
+);
+pub const RESTITUTION: Variable<SiVar> = si(
+    parameter(
+        SiVar::Restitution,
+        "restitution",
+        8,
+        EX.restitution,
+        "coefficient of restitution r at the seat (0 < r < 1; model.md)",
+    ),
+    "1",
+);
+pub const BYPASS_TOLERANCE: Variable<SiVar> = si(
+    parameter(
+        SiVar::BypassTolerance,
+        "bypass_tolerance",
+        9,
+        EX.bypass_tolerance,
+        "tolerance epsilon of the chatter bypass test, in the scaled variables (> 0; model.md)",
+    ),
+    "1",
+);
+pub const BULK_MODULUS: Variable<SiVar> = shown(
+    parameter(
+        SiVar::BulkModulus,
+        "bulk_modulus",
+        10,
+        EXV.bulk_modulus,
+        "effective bulk modulus E of fluid and walls (> 0; water)",
+    ),
+    "Pa",
+    "bar",
+);
+pub const VOLUME: Variable<SiVar> = shown(
+    parameter(
+        SiVar::Volume,
+        "volume",
+        11,
+        EXV.volume,
+        "volume V upstream of the valve (> 0; illustrative: gives beta = 20)",
+    ),
+    "m3",
+    "l",
+);
+pub const RTOL: Variable<SiVar> = si(
+    parameter(
+        SiVar::Rtol,
+        "rtol",
+        12,
+        T.rtol,
+        "relative tolerance of the internal solver (Co-Simulation)",
+    ),
+    "1",
+);
+pub const ATOL: Variable<SiVar> = si(
+    parameter(
+        SiVar::Atol,
+        "atol",
+        13,
+        T.atol,
+        "absolute tolerance of the internal solver, in the scaled variables (Co-Simulation)",
+    ),
+    "1",
+);
+
+// Where the valve sits on the thesis's diagrams, and how to convert (hydraulics.md §2).
+pub const KAPPA: Variable<SiVar> = si(
+    calculated_parameter(
+        SiVar::Kappa,
+        "kappa",
+        20,
+        "dimensionless damping c/sqrt(k*m)",
+    ),
+    "1",
+);
+pub const DELTA: Variable<SiVar> = si(
+    calculated_parameter(
+        SiVar::Delta,
+        "delta",
+        21,
+        "dimensionless precompression x0/x_ref (10 by the convention x_ref = x0/10)",
+    ),
+    "1",
+);
+pub const BETA: Variable<SiVar> = si(
+    calculated_parameter(
+        SiVar::Beta,
+        "beta",
+        22,
+        "dimensionless compliance E*q_ref*t_ref/(V*p_ref)",
+    ),
+    "1",
+);
+pub const R: Variable<SiVar> = si(
+    calculated_parameter(SiVar::R, "r", 23, "restitution (unchanged by the scaling)"),
+    "1",
+);
+pub const T_REF: Variable<SiVar> = shown(
+    calculated_parameter(SiVar::TRef, "t_ref", 24, "time scale sqrt(m/k)"),
+    "s",
+    "ms",
+);
+pub const X_REF: Variable<SiVar> = shown(
+    calculated_parameter(SiVar::XRef, "x_ref", 25, "length scale x0/10"),
+    "m",
+    "mm",
+);
+pub const P_REF: Variable<SiVar> = shown(
+    calculated_parameter(SiVar::PRef, "p_ref", 26, "pressure scale k*x_ref/A"),
+    "Pa",
+    "bar",
+);
+pub const Q_REF: Variable<SiVar> = shown(
+    calculated_parameter(
+        SiVar::QRef,
+        "q_ref",
+        27,
+        "flow scale Cq*x_ref*sqrt(p_ref), Cq = Cd*pi*D*sqrt(2/rho)",
+    ),
+    "m3/s",
+    "l/min",
+);
+pub const PRECOMPRESSION: Variable<SiVar> = shown(
+    calculated_parameter(
+        SiVar::Precompression,
+        "precompression",
+        28,
+        "spring precompression x0 = p_set*A/k",
+    ),
+    "m",
+    "mm",
+);
+
+// Outputs every SI FMU has.
+pub const MODE_ROW: Variable<SiVar> = enumeration(
+    SiVar::Mode,
+    "mode",
+    51,
+    MODE.name,
+    "flight (off the seat) or stick (resting on the seat)",
+);
+pub const IMPACT_COUNT: Variable<SiVar> = counter(
+    SiVar::ImpactCount,
+    "impact_count",
+    52,
+    "number of ordinary impacts so far",
+);
+pub const BYPASS_COUNT: Variable<SiVar> = counter(
+    SiVar::BypassCount,
+    "bypass_count",
+    53,
+    "number of chatter bypasses so far",
+);
+pub const RELEASE_COUNT: Variable<SiVar> = counter(
+    SiVar::ReleaseCount,
+    "release_count",
+    54,
+    "number of releases from the seat so far",
+);
+
+/// The lift and velocity as output states (start on the seat, at rest).
+pub const LIFT: Variable<SiVar> = shown(
+    output_state(
+        SiVar::Lift,
+        "lift",
+        40,
+        0.0,
+        4e-6,
+        "plug lift x above the seat (>= 0)",
+    ),
+    "m",
+    "mm",
+);
+pub const VELOCITY: Variable<SiVar> = shown(
+    output_state(
+        SiVar::Velocity,
+        "velocity",
+        41,
+        0.0,
+        0.0176,
+        "plug velocity v",
+    ),
+    "m/s",
+    "mm/s",
+);
+
+/// An input row with a unit.
+pub const fn si_input(
+    key: SiVar,
+    name: &'static str,
+    vr: u32,
+    start: f64,
+    unit: &'static str,
+    display: &'static str,
+    description: &'static str,
+) -> Variable<SiVar> {
+    shown(input(key, name, vr, start, description), unit, display)
+}
+
+/// A continuous output row with a unit.
+pub const fn si_output(
+    key: SiVar,
+    name: &'static str,
+    vr: u32,
+    depends_on: &'static [SiVar],
+    unit: &'static str,
+    display: &'static str,
+    description: &'static str,
+) -> Variable<SiVar> {
+    shown(
+        output(key, name, vr, depends_on, description),
+        unit,
+        display,
+    )
+}
+
+/// A valve parameter of `v` by key; `None` for other keys.
+pub fn valve_parameter(v: &PoppetValve, key: SiVar) -> Option<f64> {
+    Some(match key {
+        SiVar::Mass => v.mass,
+        SiVar::Stiffness => v.stiffness,
+        SiVar::Damping => v.damping,
+        SiVar::SetPressure => v.set_pressure,
+        SiVar::SeatDiameter => v.seat_diameter,
+        SiVar::DischargeCoefficient => v.discharge_coefficient,
+        SiVar::Density => v.density,
+        SiVar::Restitution => v.restitution,
+        SiVar::BypassTolerance => v.bypass_tolerance,
+        _ => return None,
+    })
+}
+
+/// Sets a valve parameter on a copy, validates it, keeps it only if valid; `Ok(false)` for a
+/// key that is not a valve parameter.
+pub fn set_valve_parameter(
+    v: &mut PoppetValve,
+    key: SiVar,
+    value: f64,
+) -> Result<bool, ModelError> {
+    let mut copy = *v;
+    let slot = match key {
+        SiVar::Mass => &mut copy.mass,
+        SiVar::Stiffness => &mut copy.stiffness,
+        SiVar::Damping => &mut copy.damping,
+        SiVar::SetPressure => &mut copy.set_pressure,
+        SiVar::SeatDiameter => &mut copy.seat_diameter,
+        SiVar::DischargeCoefficient => &mut copy.discharge_coefficient,
+        SiVar::Density => &mut copy.density,
+        SiVar::Restitution => &mut copy.restitution,
+        SiVar::BypassTolerance => &mut copy.bypass_tolerance,
+        _ => return Ok(false),
+    };
+    *slot = value;
+    copy.validate()?;
+    *v = copy;
+    Ok(true)
+}
+
+/// A calculated parameter (groups and scales, convention x_ref = x0/10) by key; β needs the
+/// volume and is `None` without one.
+pub fn calculated(v: &PoppetValve, volume: Option<(f64, f64)>, key: SiVar) -> Option<f64> {
+    let s = Scales::of(v);
+    let (kappa, delta) = scaling::valve_groups(v, &s);
+    Some(match key {
+        SiVar::Kappa => kappa,
+        SiVar::Delta => delta,
+        SiVar::Beta => {
+            let (e, vol) = volume?;
+            scaling::beta(e, vol, &s)
+        }
+        SiVar::R => v.restitution,
+        SiVar::TRef => s.t_ref,
+        SiVar::XRef => s.x_ref,
+        SiVar::PRef => s.p_ref,
+        SiVar::QRef => s.q_ref,
+        SiVar::Precompression => v.precompression(),
+        _ => return None,
+    })
+}
+
+/// Checks a pair of solver tolerances with one of them replaced.
+pub fn set_tolerance(
+    rtol: &mut f64,
+    atol: &mut f64,
+    key: SiVar,
+    value: f64,
+) -> Result<(), ModelError> {
+    let (r, a) = if key == SiVar::Rtol {
+        (value, *atol)
+    } else {
+        (*rtol, value)
+    };
+    Tolerances { rtol: r, atol: a }
+        .validate()
+        .map_err(|e| ModelError(format!("{key:?}: {e}")))?;
+    (*rtol, *atol) = (r, a);
+    Ok(())
+}
