@@ -1,7 +1,13 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ReliefValve" instantiationToken="{001857e1-fd17-7467-e5d6-520023ba4c75}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ReliefValve" instantiationToken="{73de4ef1-febb-117a-d9e2-be1bcbef1af7}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="ReliefValve" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="ReliefValve" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" canHandleVariableCommunicationStepSize="true" hasEventMode="true" mightReturnEarlyFromDoStep="true"/>
+  <TypeDefinitions>
+    <EnumerationType name="Mode" description="where the plug is">
+      <Item name="flight" value="0" description="off the seat"/>
+      <Item name="stick" value="1" description="resting on the seat"/>
+    </EnumerationType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Impacts, bypasses, releases and the steps that contain them"/>
     <Category name="logStatusWarning" description="Calls that return a warning"/>
@@ -23,11 +29,11 @@
     <Float64 name="lift" valueReference="9" description="plug displacement above the seat y1 (&gt;= 0)" causality="local" variability="continuous" initial="exact" start="0" nominal="0.01"/>
     <Float64 name="velocity" valueReference="10" description="plug velocity y2" causality="local" variability="continuous" initial="exact" start="0" nominal="0.1"/>
     <Float64 name="pressure" valueReference="11" description="system pressure y3 (&gt;= 0); follows delta unless set" causality="local" variability="continuous" initial="exact" start="10" nominal="10"/>
-    <Float64 name="der(lift)" valueReference="12" description="lift rate" causality="local" variability="continuous" initial="calculated" nominal="0.1" derivative="9"/>
-    <Float64 name="der(velocity)" valueReference="13" description="plug acceleration" causality="local" variability="continuous" initial="calculated" nominal="1" derivative="10"/>
-    <Float64 name="der(pressure)" valueReference="14" description="pressure rate" causality="local" variability="continuous" initial="calculated" nominal="1" derivative="11"/>
+    <Float64 name="der(lift)" valueReference="12" description="lift rate" causality="local" variability="continuous" initial="calculated" derivative="9" nominal="0.1"/>
+    <Float64 name="der(velocity)" valueReference="13" description="plug acceleration" causality="local" variability="continuous" initial="calculated" derivative="10" nominal="1"/>
+    <Float64 name="der(pressure)" valueReference="14" description="pressure rate" causality="local" variability="continuous" initial="calculated" derivative="11" nominal="1"/>
     <Float64 name="valve_flow" valueReference="15" description="valve flow lift*sqrt(pressure)" causality="output" variability="continuous" initial="calculated" nominal="0.01"/>
-    <Int32 name="mode" valueReference="16" description="0 = flight (off the seat), 1 = stick (resting on the seat)" causality="output" variability="discrete" initial="calculated"/>
+    <Enumeration name="mode" valueReference="16" description="flight (off the seat) or stick (resting on the seat)" causality="output" variability="discrete" initial="calculated" declaredType="Mode"/>
     <Int32 name="impact_count" valueReference="17" description="number of ordinary impacts so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="bypass_count" valueReference="18" description="number of chatter bypasses so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="release_count" valueReference="19" description="number of releases from the seat so far" causality="output" variability="discrete" initial="calculated"/>
