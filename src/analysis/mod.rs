@@ -11,3 +11,5 @@ pub mod map;
 pub mod orbit;
 pub mod plot;
 pub mod poincare;
+pub mod regime;
+pub mod regime_map;

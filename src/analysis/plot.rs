@@ -232,3 +232,145 @@ pub fn render_svg(panels: &[Panel], width: u32, height: u32) -> Result<String, S
     }
     Ok(svg)
 }
+
+/// A map of categories over a grid (row by row, x fastest), with curves drawn over it.
+#[derive(Debug, Clone)]
+pub struct CategoryMap {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub xs: Vec<f64>,
+    pub ys: Vec<f64>,
+    /// The category of each cell, as an index into `categories`; `xs.len() * ys.len()` of them.
+    pub cells: Vec<usize>,
+    /// Legend labels and fill colours (RGB) of the categories.
+    pub categories: Vec<(String, (u8, u8, u8))>,
+    /// Curves over the map, drawn with visible markers and a line.
+    pub overlay: Vec<Series>,
+}
+
+/// Cell edges: midway between neighbouring values, half a step beyond the ends.
+fn edges(values: &[f64]) -> Vec<f64> {
+    let n = values.len();
+    if n < 2 {
+        let v = values.first().copied().unwrap_or(0.0);
+        let half = 0.5 * v.abs().max(1e-12) * 1e-3;
+        return vec![v - half, v + half];
+    }
+    let mut e = Vec::with_capacity(n + 1);
+    e.push(values[0] - 0.5 * (values[1] - values[0]));
+    e.extend(values.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+    e.push(values[n - 1] + 0.5 * (values[n - 1] - values[n - 2]));
+    e
+}
+
+/// Renders a category map as SVG, with a legend of the categories that occur (and of the
+/// labelled overlay curves) to the right of the map.
+pub fn render_category_map(map: &CategoryMap, width: u32, height: u32) -> Result<String, String> {
+    let (nx, ny) = (map.xs.len(), map.ys.len());
+    if map.cells.len() != nx * ny {
+        return Err(format!(
+            "plot: {} cells for a {nx} × {ny} grid",
+            map.cells.len()
+        ));
+    }
+    let (ex, ey) = (edges(&map.xs), edges(&map.ys));
+    let (x0, x1, y0, y1) = (ex[0], ex[nx], ey[0], ey[ny]);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let legend_width = 270.min(width / 3);
+        let (plot_area, legend_area) = root.split_horizontally(width - legend_width);
+        let mut chart = ChartBuilder::on(&plot_area)
+            .caption(&map.title, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(42)
+            .y_label_area_size(78)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(&map.x_label)
+            .y_desc(&map.y_label)
+            .x_labels(8)
+            .y_labels(8)
+            .x_label_formatter(&|v| tick(*v, x1 - x0))
+            .y_label_formatter(&|v| tick(*v, y1 - y0))
+            .label_style(("sans-serif", 12))
+            .axis_desc_style(("sans-serif", 14))
+            .draw()
+            .map_err(err)?;
+        let colour = |k: usize| {
+            let (r, g, b) = map.categories.get(k).map_or((0, 0, 0), |c| c.1);
+            RGBColor(r, g, b)
+        };
+        // Runs of equal cells along x are one rectangle: a 200 × 200 map stays a small file.
+        let mut rects = Vec::new();
+        for iy in 0..ny {
+            let row = &map.cells[iy * nx..(iy + 1) * nx];
+            let mut start = 0;
+            for ix in 1..=nx {
+                if ix == nx || row[ix] != row[start] {
+                    rects.push(Rectangle::new(
+                        [(ex[start], ey[iy]), (ex[ix], ey[iy + 1])],
+                        colour(row[start]).filled(),
+                    ));
+                    start = ix;
+                }
+            }
+        }
+        chart.draw_series(rects).map_err(err)?;
+        let mut labels: Vec<(String, RGBColor, bool)> = Vec::new();
+        for (k, (label, _)) in map.categories.iter().enumerate() {
+            if map.cells.contains(&k) {
+                labels.push((label.clone(), colour(k), true));
+            }
+        }
+        for s in &map.overlay {
+            let points: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .copied()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .collect();
+            chart
+                .draw_series(LineSeries::new(points.clone(), BLACK.stroke_width(2)))
+                .map_err(err)?;
+            chart
+                .draw_series(points.iter().map(|&p| Circle::new(p, 4, WHITE.filled())))
+                .map_err(err)?;
+            chart
+                .draw_series(
+                    points
+                        .iter()
+                        .map(|&p| Circle::new(p, 4, BLACK.stroke_width(2))),
+                )
+                .map_err(err)?;
+            if let Some(label) = &s.label {
+                labels.push((label.clone(), BLACK, false));
+            }
+        }
+        for (i, (label, c, filled)) in labels.iter().enumerate() {
+            let y = 60 + 26 * i as i32;
+            let swatch = if *filled {
+                c.filled()
+            } else {
+                c.stroke_width(2)
+            };
+            legend_area
+                .draw(&Rectangle::new([(8, y), (26, y + 16)], swatch))
+                .map_err(err)?;
+            legend_area
+                .draw(&Text::new(
+                    label.as_str(),
+                    (34, y + 2),
+                    ("sans-serif", 13).into_font(),
+                ))
+                .map_err(err)?;
+        }
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}

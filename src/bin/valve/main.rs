@@ -10,6 +10,7 @@ mod family;
 mod map;
 mod orbit;
 mod poincare;
+mod regimes;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -45,6 +46,8 @@ enum Command {
     Equilibrium(equilibrium::EquilibriumArgs),
     /// The approximate 1-D Poincaré map at the border orbit: fitted constants and plots.
     Map(map::MapArgs),
+    /// Regime map over a grid of two parameters (chatter, periodic, chaotic, ...), in parallel.
+    Regimes(regimes::RegimesArgs),
 }
 
 /// Parses the arguments; a usage error is reported in one line with exit status 2.
@@ -83,6 +86,7 @@ fn main() {
         Command::Bifurcation(args) => bifurcation::run(args),
         Command::Equilibrium(args) => equilibrium::run(args),
         Command::Map(args) => map::run(args),
+        Command::Regimes(args) => regimes::run(args),
     };
     if let Err(common::CliError(message)) = result {
         eprintln!("valve: error: {}", message.replace('\n', " "));

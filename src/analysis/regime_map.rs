@@ -1,0 +1,226 @@
+//! Regime maps: the [`regime`](super::regime) of every point of a grid in two parameters.
+//!
+//! The grid's points are numbered row by row (`index = iy·nx + ix`, x fastest) and cut into
+//! chunks of consecutive indices whose size depends only on the grid ([`chunk_ranges`]). Each
+//! point is classified on its own, so any schedule of the chunks — rayon threads here, Dask
+//! tasks on a cluster from the Python package — gives the same map bit for bit.
+//!
+//! The plane is a trait so that other parameter spaces can be mapped by the same machinery:
+//! the dimensionless valve ([`ValvePlane`]) today; an SI valve (flow × set pressure) implements
+//! [`RegimePlane`] for its own parameters.
+
+use rayon::prelude::*;
+
+use super::bifurcation::Param;
+use super::family::linspace;
+use super::poincare::AnalysisError;
+use super::regime::{Regime, RegimeOptions, classify};
+use crate::model::ValveParams;
+use crate::sim::SimOptions;
+
+/// Maps larger than this many points are refused unless forced: on one machine they take hours.
+pub const MAX_POINTS_UNFORCED: usize = 250_000;
+
+/// One axis of the grid: `n` evenly spaced values of a parameter, ends included.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    pub name: String,
+    pub from: f64,
+    pub to: f64,
+    pub n: usize,
+}
+
+impl Axis {
+    pub fn new(name: &str, from: f64, to: f64, n: usize) -> Self {
+        Self {
+            name: name.into(),
+            from,
+            to,
+            n,
+        }
+    }
+
+    pub fn values(&self) -> Vec<f64> {
+        linspace(self.from, self.to, self.n)
+    }
+
+    fn validate(&self) -> Result<(), AnalysisError> {
+        let bad = |m: String| Err(AnalysisError::Invalid(m));
+        if self.n == 0 {
+            return bad(format!(
+                "the {} axis has no points: the grid is empty",
+                self.name
+            ));
+        }
+        if !(self.from.is_finite() && self.to.is_finite()) {
+            return bad(format!(
+                "the {} range [{}, {}] must be finite",
+                self.name, self.from, self.to
+            ));
+        }
+        if self.n == 1 && self.from != self.to {
+            return bad(format!(
+                "the {} axis has one point but the range [{}, {}] is not a single value",
+                self.name, self.from, self.to
+            ));
+        }
+        if self.n > 1 && self.from >= self.to {
+            return bad(format!(
+                "the {} range [{}, {}] is reversed or empty: it needs from < to",
+                self.name, self.from, self.to
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The grid: `x` varies fastest.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    pub x: Axis,
+    pub y: Axis,
+}
+
+impl Grid {
+    pub fn len(&self) -> usize {
+        self.x.n.saturating_mul(self.y.n)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The parameter values of point `index`.
+    pub fn point(&self, index: usize) -> (f64, f64) {
+        let (ix, iy) = (index % self.x.n, index / self.x.n);
+        (value_at(&self.x, ix), value_at(&self.y, iy))
+    }
+
+    /// Refuses an empty or reversed grid, non-finite ends, and (unless `force`) a huge one.
+    pub fn validate(&self, force: bool) -> Result<(), AnalysisError> {
+        self.x.validate()?;
+        self.y.validate()?;
+        if !force && self.len() > MAX_POINTS_UNFORCED {
+            return Err(AnalysisError::Invalid(format!(
+                "a {} × {} map is {} points, more than {MAX_POINTS_UNFORCED} on one machine; \
+                 force it (or run it on a cluster)",
+                self.x.n,
+                self.y.n,
+                self.len()
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// The `i`-th value of `axis`, exactly as [`Axis::values`] computes it.
+fn value_at(axis: &Axis, i: usize) -> f64 {
+    if axis.n == 1 {
+        axis.from
+    } else {
+        axis.from + (axis.to - axis.from) * (i as f64 / (axis.n - 1) as f64)
+    }
+}
+
+/// A parameter plane whose points can be classified.
+pub trait RegimePlane: Sync {
+    /// Checks a point's parameters without simulating (so bad input fails before any work).
+    fn check(&self, x: f64, y: f64) -> Result<(), AnalysisError>;
+    fn classify(&self, x: f64, y: f64) -> Regime;
+}
+
+/// The dimensionless valve with two of its parameters on the axes, the others from `base`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValvePlane {
+    pub base: ValveParams,
+    pub x: Param,
+    pub y: Param,
+    pub options: SimOptions,
+    pub regime: RegimeOptions,
+}
+
+impl ValvePlane {
+    pub fn params(&self, x: f64, y: f64) -> ValveParams {
+        self.y.set(&self.x.set(&self.base, x), y)
+    }
+}
+
+impl RegimePlane for ValvePlane {
+    fn check(&self, x: f64, y: f64) -> Result<(), AnalysisError> {
+        if self.x == self.y {
+            return Err(AnalysisError::Invalid(format!(
+                "both axes are {}: a map needs two different parameters",
+                self.x.name()
+            )));
+        }
+        self.regime.validate()?;
+        Ok(self.params(x, y).validate()?)
+    }
+
+    fn classify(&self, x: f64, y: f64) -> Regime {
+        classify(&self.params(x, y), &self.options, &self.regime)
+    }
+}
+
+/// Points per chunk: about 64 chunks per map (enough to balance a few dozen workers), at least
+/// 1 and at most 256 points. A function of the number of points only.
+pub fn chunk_size(points: usize) -> usize {
+    points.div_ceil(64).clamp(1, 256)
+}
+
+/// The chunks of a map of `points` points, in order.
+pub fn chunk_ranges(points: usize) -> Vec<std::ops::Range<usize>> {
+    let size = chunk_size(points);
+    (0..points.div_ceil(size))
+        .map(|k| k * size..((k + 1) * size).min(points))
+        .collect()
+}
+
+/// Checks the grid and every point's parameters; nothing is simulated.
+pub fn check_map(plane: &dyn RegimePlane, grid: &Grid, force: bool) -> Result<(), AnalysisError> {
+    grid.validate(force)?;
+    // The axes are monotone and the domains are intervals, so each axis's values with the
+    // other's ends cover every violation; checking all values is cheap anyway.
+    let (xs, ys) = (grid.x.values(), grid.y.values());
+    for &y in &ys {
+        for &x in &xs {
+            plane.check(x, y)?;
+        }
+    }
+    Ok(())
+}
+
+/// The regimes of the points `range` of the grid, in order, on the calling thread.
+pub fn map_chunk(
+    plane: &dyn RegimePlane,
+    grid: &Grid,
+    range: std::ops::Range<usize>,
+) -> Vec<Regime> {
+    range
+        .map(|i| {
+            let (x, y) = grid.point(i);
+            plane.classify(x, y)
+        })
+        .collect()
+}
+
+/// The whole map, its chunks run in parallel on rayon's pool; `progress` is called with the
+/// number of points of each chunk done. Checks everything first.
+pub fn regime_map(
+    plane: &dyn RegimePlane,
+    grid: &Grid,
+    force: bool,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<Regime>, AnalysisError> {
+    check_map(plane, grid, force)?;
+    let chunks: Vec<Vec<Regime>> = chunk_ranges(grid.len())
+        .into_par_iter()
+        .map(|r| {
+            let n = r.len();
+            let out = map_chunk(plane, grid, r);
+            progress(n);
+            out
+        })
+        .collect();
+    Ok(chunks.into_iter().flatten().collect())
+}

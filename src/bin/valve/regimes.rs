@@ -1,0 +1,265 @@
+//! `valve regimes`: the regime map over a grid of two parameters, in parallel, as CSV, a JSON
+//! summary and an SVG map; with `--border K`, the border orbit `q_c(δ)` at K values of δ.
+
+use std::collections::BTreeMap;
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use relief_valve::analysis::bifurcation::Param;
+use relief_valve::analysis::border::find_border;
+use relief_valve::analysis::family::linspace;
+use relief_valve::analysis::plot::{CategoryMap, Series, Style, render_category_map};
+use relief_valve::analysis::poincare::ReturnOptions;
+use relief_valve::analysis::regime::{Regime, RegimeKind, RegimeOptions};
+use relief_valve::analysis::regime_map::{Axis, Grid, ValvePlane, check_map, regime_map};
+
+use crate::bifurcation::ParamArg;
+use crate::common::{CliError, CliResult, ModelArgs, OutputFile, SolverArgs, write_text};
+
+#[derive(Args, Debug)]
+pub struct RegimesArgs {
+    /// The parameter on the horizontal axis.
+    #[arg(long, value_enum, default_value = "q")]
+    pub x: ParamArg,
+    /// First value on the x axis.
+    #[arg(long)]
+    pub x_from: f64,
+    /// Last value on the x axis.
+    #[arg(long)]
+    pub x_to: f64,
+    /// Values on the x axis (evenly spaced, ends included).
+    #[arg(long, default_value_t = 50)]
+    pub nx: usize,
+    /// The parameter on the vertical axis.
+    #[arg(long, value_enum, default_value = "delta")]
+    pub y: ParamArg,
+    /// First value on the y axis.
+    #[arg(long)]
+    pub y_from: f64,
+    /// Last value on the y axis.
+    #[arg(long)]
+    pub y_to: f64,
+    /// Values on the y axis.
+    #[arg(long, default_value_t = 50)]
+    pub ny: usize,
+    /// Section crossings discarded per point.
+    #[arg(long, default_value_t = RegimeOptions::default().returns.transient)]
+    pub transient: usize,
+    /// Section crossings kept per point (a period p needs 2p of them).
+    #[arg(long, default_value_t = RegimeOptions::default().returns.samples)]
+    pub samples: usize,
+    /// The falling section `pressure = VALUE`; by default each point's equilibrium pressure.
+    #[arg(long)]
+    pub section: Option<f64>,
+    /// Section points closer than this in lift and velocity are one point.
+    #[arg(long, default_value_t = RegimeOptions::default().tol)]
+    pub tol: f64,
+    /// Longest period looked for.
+    #[arg(long, default_value_t = RegimeOptions::default().max_period)]
+    pub max_period: usize,
+    /// A point is at rest (or unresolved) when no crossing comes within this time.
+    #[arg(long, default_value_t = RegimeOptions::default().returns.max_return_time)]
+    pub max_return_time: f64,
+    /// Run a map of more than 250 000 points on this machine.
+    #[arg(long)]
+    pub force: bool,
+    /// CSV, one row per point: ix,iy,X,Y,regime,code,period,impacts,distinct_points,error.
+    #[arg(long)]
+    pub output: Option<PathBuf>,
+    /// SVG of the map with a legend.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// With q on x and delta on y: locate the border orbit q_c at this many values of delta
+    /// (bracketed by the q range), draw it on the map and report it.
+    #[arg(long, default_value_t = 0)]
+    pub border: usize,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub solver: SolverArgs,
+}
+
+fn progress_bar(n: usize) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(n as u64);
+    if let Ok(style) =
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} points, eta {eta}")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+/// Fill colours of the kinds, in the order of [`RegimeKind::ALL`].
+const COLOURS: [(u8, u8, u8); 6] = [
+    (166, 206, 227),
+    (31, 120, 180),
+    (251, 154, 153),
+    (227, 26, 28),
+    (178, 223, 138),
+    (200, 200, 200),
+];
+
+fn param(p: ParamArg) -> Param {
+    match p {
+        ParamArg::Q => Param::Q,
+        ParamArg::Delta => Param::Delta,
+        ParamArg::R => Param::R,
+    }
+}
+
+fn csv_row(ix: usize, iy: usize, x: f64, y: f64, r: &Regime) -> String {
+    format!(
+        "{ix},{iy},{x},{y},{},{},{},{},{},{}\n",
+        r.kind.name(),
+        r.kind.code(),
+        r.period.unwrap_or(0),
+        r.impacts,
+        r.distinct_points,
+        r.error.as_deref().unwrap_or("").replace([',', '\n'], ";")
+    )
+}
+
+pub fn run(args: &RegimesArgs) -> CliResult {
+    let base = args.model.params()?;
+    let options = args.solver.options()?;
+    let (px, py) = (param(args.x), param(args.y));
+    let regime = RegimeOptions {
+        section: args.section,
+        returns: ReturnOptions {
+            transient: args.transient,
+            samples: args.samples,
+            max_return_time: args.max_return_time,
+        },
+        tol: args.tol,
+        max_period: args.max_period,
+    };
+    let plane = ValvePlane {
+        base,
+        x: px,
+        y: py,
+        options,
+        regime,
+    };
+    let grid = Grid {
+        x: Axis::new(px.name(), args.x_from, args.x_to, args.nx),
+        y: Axis::new(py.name(), args.y_from, args.y_to, args.ny),
+    };
+    if args.border > 0 && !(px == Param::Q && py == Param::Delta) {
+        return Err(CliError("--border needs --x q --y delta".into()));
+    }
+    // Everything is checked, and the outputs opened, before the first simulation.
+    check_map(&plane, &grid, args.force).map_err(|e| CliError(e.to_string()))?;
+    let mut csv = args.output.as_deref().map(OutputFile::create).transpose()?;
+    let bar = progress_bar(grid.len());
+    let started = Instant::now();
+    let regimes = regime_map(&plane, &grid, args.force, &|n| bar.inc(n as u64))
+        .map_err(|e| CliError(e.to_string()))?;
+    let wall = started.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let (xs, ys) = (grid.x.values(), grid.y.values());
+    if let Some(out) = csv.as_mut() {
+        writeln!(
+            out.writer(),
+            "ix,iy,{},{},regime,code,period,impacts,distinct_points,error",
+            px.name(),
+            py.name()
+        )?;
+        for (i, r) in regimes.iter().enumerate() {
+            let (ix, iy) = (i % args.nx, i / args.nx);
+            out.writer()
+                .write_all(csv_row(ix, iy, xs[ix], ys[iy], r).as_bytes())?;
+        }
+    }
+    if let Some(out) = csv {
+        out.finish()?;
+    }
+    let border = if args.border > 0 {
+        border_curve(args, &plane, &ys)
+    } else {
+        Vec::new()
+    };
+    if let Some(path) = &args.plot {
+        let overlay: Vec<(f64, f64)> = border
+            .iter()
+            .filter_map(|b| b.1.map(|q_c| (q_c, b.0)))
+            .collect();
+        let map = CategoryMap {
+            title: format!("Regimes from release, {} × {}", grid.x.n, grid.y.n),
+            x_label: px.name().into(),
+            y_label: py.name().into(),
+            xs: xs.clone(),
+            ys: ys.clone(),
+            cells: regimes.iter().map(|r| usize::from(r.kind.code())).collect(),
+            categories: RegimeKind::ALL
+                .iter()
+                .zip(COLOURS)
+                .map(|(k, c)| (k.label().to_owned(), c))
+                .collect(),
+            overlay: if overlay.is_empty() {
+                Vec::new()
+            } else {
+                vec![Series::new(Style::Line, overlay).labelled("border orbit q_c(δ)")]
+            },
+        };
+        write_text(
+            path,
+            &render_category_map(&map, 1000, 760).map_err(CliError)?,
+        )?;
+    }
+    let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
+    for r in &regimes {
+        *counts.entry(r.kind.name()).or_default() += 1;
+    }
+    let json = serde_json::json!({
+        "x": px.name(),
+        "y": py.name(),
+        "nx": args.nx,
+        "ny": args.ny,
+        "points": regimes.len(),
+        "counts": counts,
+        "section": args.section.map_or("equilibrium pressure".into(), serde_json::Value::from),
+        "transient": args.transient,
+        "samples": args.samples,
+        "threads": rayon::current_num_threads(),
+        "wall_time_s": wall,
+        "points_per_s": regimes.len() as f64 / wall,
+        "border": border.iter().map(|(delta, q_c, error)| serde_json::json!({
+            "delta": delta, "q_c": q_c, "error": error,
+        })).collect::<Vec<_>>(),
+    });
+    println!("{json}");
+    Ok(())
+}
+
+/// `q_c` at `args.border` values of δ spanning the y axis, each bracketed by the q range:
+/// `(δ, q_c or None, error)`.
+fn border_curve(
+    args: &RegimesArgs,
+    plane: &ValvePlane,
+    ys: &[f64],
+) -> Vec<(f64, Option<f64>, Option<String>)> {
+    let (lo, hi) = (ys[0], ys[ys.len() - 1]);
+    linspace(lo, hi, args.border)
+        .into_iter()
+        .map(|delta| {
+            let base = Param::Delta.set(&plane.base, delta);
+            match find_border(
+                &base,
+                &plane.options,
+                plane.regime.section_at(&base),
+                args.x_from,
+                args.x_to,
+                1e-9,
+            ) {
+                Ok(b) => (delta, Some(b.q_c), None),
+                Err(e) => (delta, None, Some(e.to_string())),
+            }
+        })
+        .collect()
+}
