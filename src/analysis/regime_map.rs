@@ -13,8 +13,9 @@ use rayon::prelude::*;
 
 use super::bifurcation::Param;
 use super::family::linspace;
+use super::plot::{CategoryMap, Series, Style};
 use super::poincare::AnalysisError;
-use super::regime::{Regime, RegimeOptions, classify};
+use super::regime::{Regime, RegimeKind, RegimeOptions, classify};
 use crate::model::ValveParams;
 use crate::sim::SimOptions;
 
@@ -223,4 +224,65 @@ pub fn regime_map(
         })
         .collect();
     Ok(chunks.into_iter().flatten().collect())
+}
+
+/// The CSV of a map, one row per point in grid order:
+/// `ix,iy,X,Y,regime,code,period,impacts,distinct_points,error` (period 0: none).
+pub fn to_csv(grid: &Grid, regimes: &[Regime]) -> String {
+    let (xs, ys) = (grid.x.values(), grid.y.values());
+    let mut csv = format!(
+        "ix,iy,{},{},regime,code,period,impacts,distinct_points,error\n",
+        grid.x.name, grid.y.name
+    );
+    for (i, r) in regimes.iter().enumerate() {
+        let (ix, iy) = (i % grid.x.n, i / grid.x.n);
+        csv.push_str(&format!(
+            "{ix},{iy},{},{},{},{},{},{},{},{}\n",
+            xs[ix],
+            ys[iy],
+            r.kind.name(),
+            r.kind.code(),
+            r.period.unwrap_or(0),
+            r.impacts,
+            r.distinct_points,
+            r.error.as_deref().unwrap_or("").replace([',', '\n'], ";")
+        ));
+    }
+    csv
+}
+
+/// Fill colours of the kinds, in the order of [`RegimeKind::ALL`] (light/dark pairs: chatter
+/// blue, other impacting red, no impacts green; unresolved grey).
+pub const COLOURS: [(u8, u8, u8); 6] = [
+    (178, 223, 138),
+    (31, 120, 180),
+    (166, 206, 227),
+    (227, 26, 28),
+    (51, 160, 44),
+    (200, 200, 200),
+];
+
+/// The figure of a map, with a curve (say the border orbit) drawn over it.
+pub fn figure(
+    grid: &Grid,
+    regimes: &[Regime],
+    curve: Option<(&str, Vec<(f64, f64)>)>,
+) -> CategoryMap {
+    CategoryMap {
+        title: format!("Regimes from release, {} × {} points", grid.x.n, grid.y.n),
+        x_label: grid.x.name.clone(),
+        y_label: grid.y.name.clone(),
+        xs: grid.x.values(),
+        ys: grid.y.values(),
+        cells: regimes.iter().map(|r| usize::from(r.kind.code())).collect(),
+        categories: RegimeKind::ALL
+            .iter()
+            .zip(COLOURS)
+            .map(|(k, c)| (k.label().to_owned(), c))
+            .collect(),
+        overlay: curve
+            .map(|(label, points)| Series::new(Style::Line, points).labelled(label))
+            .into_iter()
+            .collect(),
+    }
 }

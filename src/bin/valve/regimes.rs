@@ -11,10 +11,12 @@ use indicatif::{ProgressBar, ProgressStyle};
 use relief_valve::analysis::bifurcation::Param;
 use relief_valve::analysis::border::find_border;
 use relief_valve::analysis::family::linspace;
-use relief_valve::analysis::plot::{CategoryMap, Series, Style, render_category_map};
+use relief_valve::analysis::plot::render_category_map;
 use relief_valve::analysis::poincare::ReturnOptions;
-use relief_valve::analysis::regime::{Regime, RegimeKind, RegimeOptions};
-use relief_valve::analysis::regime_map::{Axis, Grid, ValvePlane, check_map, regime_map};
+use relief_valve::analysis::regime::RegimeOptions;
+use relief_valve::analysis::regime_map::{
+    Axis, Grid, ValvePlane, check_map, figure, regime_map, to_csv,
+};
 
 use crate::bifurcation::ParamArg;
 use crate::common::{CliError, CliResult, ModelArgs, OutputFile, SolverArgs, write_text};
@@ -95,34 +97,12 @@ fn progress_bar(n: usize) -> ProgressBar {
     bar
 }
 
-/// Fill colours of the kinds, in the order of [`RegimeKind::ALL`].
-const COLOURS: [(u8, u8, u8); 6] = [
-    (166, 206, 227),
-    (31, 120, 180),
-    (251, 154, 153),
-    (227, 26, 28),
-    (178, 223, 138),
-    (200, 200, 200),
-];
-
 fn param(p: ParamArg) -> Param {
     match p {
         ParamArg::Q => Param::Q,
         ParamArg::Delta => Param::Delta,
         ParamArg::R => Param::R,
     }
-}
-
-fn csv_row(ix: usize, iy: usize, x: f64, y: f64, r: &Regime) -> String {
-    format!(
-        "{ix},{iy},{x},{y},{},{},{},{},{},{}\n",
-        r.kind.name(),
-        r.kind.code(),
-        r.period.unwrap_or(0),
-        r.impacts,
-        r.distinct_points,
-        r.error.as_deref().unwrap_or("").replace([',', '\n'], ";")
-    )
 }
 
 pub fn run(args: &RegimesArgs) -> CliResult {
@@ -155,32 +135,19 @@ pub fn run(args: &RegimesArgs) -> CliResult {
     }
     // Everything is checked, and the outputs opened, before the first simulation.
     check_map(&plane, &grid, args.force).map_err(|e| CliError(e.to_string()))?;
-    let mut csv = args.output.as_deref().map(OutputFile::create).transpose()?;
+    let csv = args.output.as_deref().map(OutputFile::create).transpose()?;
     let bar = progress_bar(grid.len());
     let started = Instant::now();
     let regimes = regime_map(&plane, &grid, args.force, &|n| bar.inc(n as u64))
         .map_err(|e| CliError(e.to_string()))?;
     let wall = started.elapsed().as_secs_f64();
     bar.finish_and_clear();
-    let (xs, ys) = (grid.x.values(), grid.y.values());
-    if let Some(out) = csv.as_mut() {
-        writeln!(
-            out.writer(),
-            "ix,iy,{},{},regime,code,period,impacts,distinct_points,error",
-            px.name(),
-            py.name()
-        )?;
-        for (i, r) in regimes.iter().enumerate() {
-            let (ix, iy) = (i % args.nx, i / args.nx);
-            out.writer()
-                .write_all(csv_row(ix, iy, xs[ix], ys[iy], r).as_bytes())?;
-        }
-    }
-    if let Some(out) = csv {
+    if let Some(mut out) = csv {
+        out.writer().write_all(to_csv(&grid, &regimes).as_bytes())?;
         out.finish()?;
     }
     let border = if args.border > 0 {
-        border_curve(args, &plane, &ys)
+        border_curve(args, &plane, &grid.y.values())
     } else {
         Vec::new()
     };
@@ -189,24 +156,8 @@ pub fn run(args: &RegimesArgs) -> CliResult {
             .iter()
             .filter_map(|b| b.1.map(|q_c| (q_c, b.0)))
             .collect();
-        let map = CategoryMap {
-            title: format!("Regimes from release, {} × {}", grid.x.n, grid.y.n),
-            x_label: px.name().into(),
-            y_label: py.name().into(),
-            xs: xs.clone(),
-            ys: ys.clone(),
-            cells: regimes.iter().map(|r| usize::from(r.kind.code())).collect(),
-            categories: RegimeKind::ALL
-                .iter()
-                .zip(COLOURS)
-                .map(|(k, c)| (k.label().to_owned(), c))
-                .collect(),
-            overlay: if overlay.is_empty() {
-                Vec::new()
-            } else {
-                vec![Series::new(Style::Line, overlay).labelled("border orbit q_c(δ)")]
-            },
-        };
+        let curve = (!overlay.is_empty()).then_some(("border orbit q_c(δ)", overlay));
+        let map = figure(&grid, &regimes, curve);
         write_text(
             path,
             &render_category_map(&map, 1000, 760).map_err(CliError)?,

@@ -1,0 +1,92 @@
+"""Parameters and options: frozen dataclasses whose defaults come from the Rust library."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any, Dict, Optional
+
+from . import _native
+
+_DEFAULTS: Dict[str, Any] = _native.defaults()
+_P = _DEFAULTS["params"]
+_S = _DEFAULTS["solver"]
+_R = _DEFAULTS["regime"]
+
+#: The Poincaré section of the thesis, ``y3 = 9.7`` crossed with the pressure falling.
+THESIS_SECTION: float = _DEFAULTS["thesis_section"]
+#: Maps with more points than this need ``force=True`` on one machine.
+MAX_POINTS_UNFORCED: int = _DEFAULTS["max_points_unforced"]
+
+
+@dataclass(frozen=True)
+class Params:
+    """The dimensionless valve parameters (spec §1); names as the ``valve`` flags.
+
+    q: pump flow rate (>= 0); delta: spring precompression (> 0); r: coefficient of
+    restitution (0 < r < 1); kappa: viscous damping (>= 0); beta: compliance to stiffness
+    ratio (> 0); eps: bypass tolerance (> 0). They are checked by the library when used; a
+    value outside its domain raises ``ValueError`` with the message ``valve`` prints.
+    """
+
+    q: float = _P["q"]
+    delta: float = _P["delta"]
+    r: float = _P["r"]
+    kappa: float = _P["kappa"]
+    beta: float = _P["beta"]
+    eps: float = _P["eps"]
+
+    def replace(self, **changes: float) -> "Params":
+        """A copy with some parameters changed."""
+        return dataclasses.replace(self, **changes)
+
+    def as_dict(self) -> Dict[str, float]:
+        return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True)
+class Solver:
+    """Integrator and impact options; names as the ``valve`` flags.
+
+    method: ``"dopri5"`` or ``"dop853"``; bypass: apply the chatter bypass (``False`` resolves
+    every impact down to ``settle_speed``).
+    """
+
+    rtol: float = _S["rtol"]
+    atol: float = _S["atol"]
+    method: str = _S["method"]
+    bypass: bool = _S["bypass"]
+    settle_speed: float = _S["settle_speed"]
+
+    def as_dict(self) -> Dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True)
+class RegimeOptions:
+    """How a point's regime is read off its section returns.
+
+    section: the falling section ``pressure = section``; ``None`` for each point's
+    equilibrium pressure. transient: returns discarded; samples: returns kept (a period p
+    needs 2p); tol: section points closer than this are one point; max_period: longest
+    period looked for; max_return_time: no crossing within this time means the trajectory
+    came to rest.
+    """
+
+    section: Optional[float] = _R["section"]
+    transient: int = _R["transient"]
+    samples: int = _R["samples"]
+    max_return_time: float = _R["max_return_time"]
+    tol: float = _R["tol"]
+    max_period: int = _R["max_period"]
+
+    def as_dict(self) -> Dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+def params_dict(params: Optional[Params]) -> Dict[str, float]:
+    return (params or Params()).as_dict()
+
+
+def solver_dict(solver: Optional[Solver]) -> Dict[str, Any]:
+    return (solver or Solver()).as_dict()
