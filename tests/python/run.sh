@@ -5,6 +5,10 @@
 set -euo pipefail
 source "$(dirname "$0")/venv.sh"
 cd "$ROOT"
+# The relief_valve wheel, built from this checkout into the same venv, and the valve command
+# its tests compare with.
+source "$ROOT/python/install.sh"
+cargo build --release --bin valve
 
 cargo build --release -p fmu-build --bins
 "$TARGET/release/fmu-build" | sed 's/^/FMU: /'
