@@ -8,7 +8,8 @@ use relief_valve::analysis::bifurcation::Param;
 use relief_valve::analysis::poincare::ReturnOptions;
 use relief_valve::analysis::regime::{Regime, RegimeOptions, classify};
 use relief_valve::analysis::regime_map::{
-    Axis, Grid, MAX_POINTS_UNFORCED, ValvePlane, chunk_ranges, regime_map,
+    Axis, Grid, MAX_POINTS_UNFORCED, ValvePlane, border_curve, chunk_ranges, complete_chatter_edge,
+    regime_map,
 };
 use relief_valve::model::ValveParams;
 use relief_valve::sim::SimOptions;
@@ -251,4 +252,30 @@ fn the_command_writes_one_row_per_point_and_a_map_with_a_legend() {
     );
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(json["points"], 6);
+}
+
+#[test]
+fn the_border_orbit_lies_where_complete_chatter_ends_in_each_row() {
+    // Below q_c(δ) the orbit from release ends in complete chatter with stick; above it the
+    // stick time would be negative, so the steady state is no longer complete chatter. The
+    // bisection on the first return (border.rs) and the map's steady states (regime.rs) are
+    // computed independently; q_c must fall between the row's last complete-chatter point and
+    // the next one.
+    let plane = plane();
+    let grid = Grid {
+        x: Axis::new("q", 0.012, 0.026, 8),
+        y: Axis::new("delta", 9.5, 10.5, 3),
+    };
+    let map = regime_map(&plane, &grid, false, &|_| {}).unwrap();
+    let border = border_curve(&plane, &grid, 3).unwrap();
+    assert_eq!(border.iter().map(|b| b.iy).collect::<Vec<_>>(), [0, 1, 2]);
+    for b in &border {
+        let q_c = b.q_c.unwrap_or_else(|| panic!("{b:?}"));
+        let (lo, hi) = complete_chatter_edge(&grid, &map, b.iy).unwrap();
+        assert!(
+            lo <= q_c && q_c <= hi,
+            "δ = {}: q_c = {q_c} not in [{lo}, {hi}]",
+            b.delta
+        );
+    }
 }

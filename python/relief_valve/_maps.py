@@ -104,6 +104,13 @@ class RegimeMap:
         cols["error"] = list(self.error.ravel())
         return cols
 
+    def border_curve(self, n: int = 9) -> List[Dict[str, Any]]:
+        """The border orbit ``q_c(δ)`` at ``n`` rows of a (q, δ) map spread over its δ axis, each
+        by bisection in the map's q range, with where the map's complete chatter ends in that
+        row: dicts ``iy, delta, q_c, error, map_edge (last complete-chatter q, next q),
+        on_edge``. The curve to draw is ``[(b["q_c"], b["delta"]) for b in ... if b["q_c"]]``."""
+        return list(_native.border_curve(self.spec, self._columns(), int(n)))
+
     def to_csv(self, path: Optional[str] = None) -> str:
         """The CSV ``valve regimes --output`` writes (written to ``path`` if given)."""
         text = _native.regime_map_csv(self.spec, self._columns())

@@ -22,7 +22,8 @@ use relief_valve::analysis::plot::{Series, render_category_map};
 use relief_valve::analysis::poincare::{ReturnOptions, THESIS_SECTION, poincare as section_points};
 use relief_valve::analysis::regime::{RegimeKind, RegimeOptions, classify};
 use relief_valve::analysis::regime_map::{
-    COLOURS, MAX_POINTS_UNFORCED, check_map, figure, map_chunk, regime_map as rayon_map, to_csv,
+    COLOURS, MAX_POINTS_UNFORCED, check_map, complete_chatter_edge, figure, map_chunk,
+    regime_map as rayon_map, to_csv,
 };
 use relief_valve::model::{LIFT, PRESSURE, ReliefValve, State, VELOCITY, ValveParams, flight};
 use relief_valve::sim::{Event, EventKind, Mode, Observer, Simulator};
@@ -429,6 +430,40 @@ fn regime_chunk<'py>(
     Columns::regimes(&regimes).into_py(py)
 }
 
+/// The border orbit `q_c(δ)` at `n` rows of a (q, δ) map spread over its δ axis, bracketed
+/// by its q range, with where the map's complete chatter ends in each row: a list of dicts
+/// `iy, delta, q_c, error, map_edge (q_lo, q_hi), on_edge`.
+#[pyfunction]
+fn border_curve<'py>(
+    py: Python<'py>,
+    spec: MapSpec,
+    columns: &Bound<'py, PyDict>,
+    n: usize,
+) -> PyResult<Bound<'py, PyList>> {
+    let (plane, grid) = spec.build()?;
+    check_map(&plane, &grid, true).map_err(invalid)?;
+    let regimes = regimes_from(columns, grid.len())?;
+    let curve = py
+        .detach(|| relief_valve::analysis::regime_map::border_curve(&plane, &grid, n))
+        .map_err(convert::analysis_error)?;
+    let out = PyList::empty(py);
+    for b in curve {
+        let edge = complete_chatter_edge(&grid, &regimes, b.iy);
+        let d = PyDict::new(py);
+        d.set_item("iy", b.iy)?;
+        d.set_item("delta", b.delta)?;
+        d.set_item("q_c", b.q_c)?;
+        d.set_item("error", b.error)?;
+        d.set_item("map_edge", edge)?;
+        d.set_item(
+            "on_edge",
+            b.q_c.zip(edge).map(|(q, (lo, hi))| lo <= q && q <= hi),
+        )?;
+        out.append(d)?;
+    }
+    Ok(out)
+}
+
 /// The values on the two axes of a map, as the map computes them.
 #[pyfunction]
 fn regime_map_axes(spec: MapSpec) -> PyResult<(Vec<f64>, Vec<f64>)> {
@@ -537,6 +572,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(regime_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(chunk_ranges, m)?)?;
     m.add_function(wrap_pyfunction!(regime_map_axes, m)?)?;
+    m.add_function(wrap_pyfunction!(border_curve, m)?)?;
     m.add_function(wrap_pyfunction!(regime_map, m)?)?;
     m.add_function(wrap_pyfunction!(regime_map_csv, m)?)?;
     m.add_function(wrap_pyfunction!(regime_map_svg, m)?)?;

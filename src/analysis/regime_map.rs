@@ -12,6 +12,7 @@
 use rayon::prelude::*;
 
 use super::bifurcation::Param;
+use super::border::find_border;
 use super::family::linspace;
 use super::plot::{CategoryMap, Series, Style};
 use super::poincare::AnalysisError;
@@ -224,6 +225,74 @@ pub fn regime_map(
         })
         .collect();
     Ok(chunks.into_iter().flatten().collect())
+}
+
+/// The border orbit at one δ (a row of the map): `q_c`, or why it was not found.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct BorderPoint {
+    /// The map row, and its δ.
+    pub iy: usize,
+    pub delta: f64,
+    pub q_c: Option<f64>,
+    pub error: Option<String>,
+}
+
+/// The border orbit `q_c(δ)` ([`find_border`]) at `n` rows of a (q, δ) map spread evenly over
+/// its δ axis, each bracketed by the q axis (to 1e-9), in parallel: the curve on which the
+/// complete-chatter region should end. The section is the plane's, at each δ.
+pub fn border_curve(
+    plane: &ValvePlane,
+    grid: &Grid,
+    n: usize,
+) -> Result<Vec<BorderPoint>, AnalysisError> {
+    if !(plane.x == Param::Q && plane.y == Param::Delta) {
+        return Err(AnalysisError::Invalid(
+            "the border curve needs q on the x axis and delta on the y axis".into(),
+        ));
+    }
+    let (q_lo, q_hi) = (grid.x.from, grid.x.to);
+    let ny = grid.y.n;
+    let mut rows: Vec<usize> = match n {
+        0 => Vec::new(),
+        1 => vec![0],
+        _ => (0..n).map(|k| k * (ny - 1) / (n - 1)).collect(),
+    };
+    rows.dedup();
+    let ys = grid.y.values();
+    Ok(rows
+        .into_par_iter()
+        .map(|iy| {
+            let delta = ys[iy];
+            let base = Param::Delta.set(&plane.base, delta);
+            let section = plane.regime.section_at(&base);
+            let (q_c, error) = match find_border(&base, &plane.options, section, q_lo, q_hi, 1e-9) {
+                Ok(b) => (Some(b.q_c), None),
+                Err(e) => (None, Some(e.to_string())),
+            };
+            BorderPoint {
+                iy,
+                delta,
+                q_c,
+                error,
+            }
+        })
+        .collect())
+}
+
+/// Where complete chatter ends in row `iy` of a map with q on x: the last q of the run of
+/// complete-chatter points from the left end and the first q after it, or `None` when the
+/// row does not start in complete chatter or never leaves it.
+pub fn complete_chatter_edge(grid: &Grid, regimes: &[Regime], iy: usize) -> Option<(f64, f64)> {
+    let nx = grid.x.n;
+    let row = regimes.get(iy * nx..(iy + 1) * nx)?;
+    let run = row
+        .iter()
+        .take_while(|r| r.kind == RegimeKind::CompleteChatter)
+        .count();
+    if run == 0 || run == nx {
+        return None;
+    }
+    Some((grid.point(run - 1).0, grid.point(run).0))
 }
 
 /// The CSV of a map, one row per point in grid order:

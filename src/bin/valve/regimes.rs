@@ -9,13 +9,12 @@ use std::time::Instant;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use relief_valve::analysis::bifurcation::Param;
-use relief_valve::analysis::border::find_border;
-use relief_valve::analysis::family::linspace;
 use relief_valve::analysis::plot::render_category_map;
 use relief_valve::analysis::poincare::ReturnOptions;
 use relief_valve::analysis::regime::RegimeOptions;
 use relief_valve::analysis::regime_map::{
-    Axis, Grid, ValvePlane, check_map, figure, regime_map, to_csv,
+    Axis, Grid, ValvePlane, border_curve, check_map, complete_chatter_edge, figure, regime_map,
+    to_csv,
 };
 
 use crate::bifurcation::ParamArg;
@@ -147,14 +146,14 @@ pub fn run(args: &RegimesArgs) -> CliResult {
         out.finish()?;
     }
     let border = if args.border > 0 {
-        border_curve(args, &plane, &grid.y.values())
+        border_curve(&plane, &grid, args.border).map_err(|e| CliError(e.to_string()))?
     } else {
         Vec::new()
     };
     if let Some(path) = &args.plot {
         let overlay: Vec<(f64, f64)> = border
             .iter()
-            .filter_map(|b| b.1.map(|q_c| (q_c, b.0)))
+            .filter_map(|b| b.q_c.map(|q_c| (q_c, b.delta)))
             .collect();
         let curve = (!overlay.is_empty()).then_some(("border orbit q_c(δ)", overlay));
         let map = figure(&grid, &regimes, curve);
@@ -180,37 +179,18 @@ pub fn run(args: &RegimesArgs) -> CliResult {
         "threads": rayon::current_num_threads(),
         "wall_time_s": wall,
         "points_per_s": regimes.len() as f64 / wall,
-        "border": border.iter().map(|(delta, q_c, error)| serde_json::json!({
-            "delta": delta, "q_c": q_c, "error": error,
-        })).collect::<Vec<_>>(),
+        "border": border.iter().map(|b| {
+            let edge = complete_chatter_edge(&grid, &regimes, b.iy);
+            serde_json::json!({
+                "delta": b.delta,
+                "q_c": b.q_c,
+                "error": b.error,
+                // Where the map's complete chatter ends in that row.
+                "map_edge": edge.map(|(lo, hi)| [lo, hi]),
+                "on_edge": b.q_c.zip(edge).map(|(q, (lo, hi))| lo <= q && q <= hi),
+            })
+        }).collect::<Vec<_>>(),
     });
     println!("{json}");
     Ok(())
-}
-
-/// `q_c` at `args.border` values of δ spanning the y axis, each bracketed by the q range:
-/// `(δ, q_c or None, error)`.
-fn border_curve(
-    args: &RegimesArgs,
-    plane: &ValvePlane,
-    ys: &[f64],
-) -> Vec<(f64, Option<f64>, Option<String>)> {
-    let (lo, hi) = (ys[0], ys[ys.len() - 1]);
-    linspace(lo, hi, args.border)
-        .into_iter()
-        .map(|delta| {
-            let base = Param::Delta.set(&plane.base, delta);
-            match find_border(
-                &base,
-                &plane.options,
-                plane.regime.section_at(&base),
-                args.x_from,
-                args.x_to,
-                1e-9,
-            ) {
-                Ok(b) => (delta, Some(b.q_c), None),
-                Err(e) => (delta, None, Some(e.to_string())),
-            }
-        })
-        .collect()
 }

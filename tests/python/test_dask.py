@@ -1,0 +1,64 @@
+"""The Dask backend of the regime map (issue 11): a LocalCluster with 2 workers gives the
+rayon map bit for bit, and a worker killed mid-map costs only its chunks."""
+
+import logging
+import os
+import signal
+
+import pytest
+
+import relief_valve as rv
+
+distributed = pytest.importorskip("distributed")
+
+OPTIONS = rv.RegimeOptions(transient=60, samples=16, max_period=8)
+# Across the border q_c(δ) (about 0.0167 at δ = 9.5, 0.0201 at 10, 0.0236 at 10.5): complete
+# chatter, incomplete chatter and impacting points all occur.
+X = ("q", 0.012, 0.026, 8)
+Y = ("delta", 9.5, 10.5, 8)
+
+
+@pytest.fixture()
+def client():
+    logging.getLogger("distributed").setLevel(logging.ERROR)
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster, distributed.Client(cluster) as c:
+        yield c
+
+
+def test_a_local_cluster_gives_the_rayon_map_bit_for_bit(client):
+    local = rv.regime_map(X, Y, options=OPTIONS)
+    seen = []
+    remote = rv.regime_map(
+        X, Y, options=OPTIONS, backend="dask", client=client, progress=lambda d, t: seen.append((d, t))
+    )
+    assert remote.identical(local)
+    assert remote.to_csv() == local.to_csv()
+    assert len(remote.counts()) >= 2, remote.counts()
+    # Progress once per chunk, ending at the total.
+    assert seen[-1] == (64, 64) and [d for d, _ in seen] == sorted(d for d, _ in seen)
+
+
+def test_a_worker_killed_mid_map_costs_only_its_chunks(client):
+    local = rv.regime_map(X, Y, options=OPTIONS)
+    total = 64
+    state = {}
+
+    def kill_one(done, _total):
+        if state or done < 8:
+            return
+        # Everything the victim holds or is running now is what its death may cost.
+        victim, pid = sorted(client.run(os.getpid).items())[0]
+        state["held"] = len(client.has_what()[victim]) + len(client.processing()[victim])
+        state["done"] = done
+        os.kill(pid, signal.SIGKILL)
+
+    with distributed.get_task_stream(client=client) as ts:
+        remote = rv.regime_map(X, Y, options=OPTIONS, backend="dask", client=client, progress=kill_one)
+    assert state and state["done"] < total, "the worker must die while the map runs"
+    assert remote.identical(local)
+    runs = [t for t in ts.data if "relief-valve-regimes" in str(t["key"])]
+    recomputed = len(runs) - total
+    print("kill:", state, "runs:", len(runs))
+    assert 0 <= recomputed <= state["held"], (len(runs), state)
