@@ -38,6 +38,14 @@ fn failed(e: impl std::fmt::Display) -> PyErr {
     PyRuntimeError::new_err(e.to_string())
 }
 
+fn finite_section(section: f64) -> PyResult<()> {
+    if section.is_finite() {
+        Ok(())
+    } else {
+        Err(invalid(format!("section {section} must be finite")))
+    }
+}
+
 /// More samples than this is a mistake, not a request (as in `valve simulate`).
 const MAX_SAMPLES: f64 = 1e8;
 
@@ -261,9 +269,7 @@ fn border<'py>(
     q_hi: f64,
     tol: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    if !section.is_finite() {
-        return Err(invalid(format!("section {section} must be finite")));
-    }
+    finite_section(section)?;
     let p = params.valve()?;
     let options = solver.options()?;
     let b = py
@@ -307,9 +313,7 @@ fn poincare<'py>(
     samples: usize,
     max_return_time: f64,
 ) -> PyResult<Bound<'py, PyList>> {
-    if !section.is_finite() {
-        return Err(invalid(format!("section {section} must be finite")));
-    }
+    finite_section(section)?;
     let p = params.valve()?;
     let options = solver.options()?;
     let r = returns(transient, samples, max_return_time)?;
@@ -340,9 +344,7 @@ fn bifurcation<'py>(
     continuation: bool,
     chains: usize,
 ) -> PyResult<Diagram<'py>> {
-    if !section.is_finite() {
-        return Err(invalid(format!("section {section} must be finite")));
-    }
+    finite_section(section)?;
     if values.is_empty() {
         return Err(invalid("no values to sweep"));
     }

@@ -118,6 +118,48 @@ fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("plot: {e:?}")
 }
 
+type Chart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// A chart with its caption, labelled axes and tick labels drawn; `grid` draws the light grid
+/// lines of a panel (a category map has none).
+fn axes<'a, DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    [title, x_label, y_label]: [&str; 3],
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    grid: bool,
+) -> Result<Chart<'a, DB>, String> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(78)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    let x_tick = |v: &f64| tick(*v, x1 - x0);
+    let y_tick = |v: &f64| tick(*v, y1 - y0);
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(x_label)
+        .y_desc(y_label)
+        .x_labels(8)
+        .y_labels(if grid { 6 } else { 8 })
+        .x_label_formatter(&x_tick)
+        .y_label_formatter(&y_tick)
+        .label_style(("sans-serif", 12))
+        .axis_desc_style(("sans-serif", 14));
+    if grid {
+        mesh.light_line_style(WHITE);
+    } else {
+        mesh.disable_mesh();
+    }
+    mesh.draw().map_err(err)?;
+    Ok(chart)
+}
+
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     panel: &Panel,
@@ -132,26 +174,13 @@ fn draw_panel<DB: DrawingBackend>(
         .flat_map(|s| s.points.iter().map(|p| p.1));
     let (x0, x1) = panel.x_range.unwrap_or_else(|| range(xs));
     let (y0, y1) = panel.y_range.unwrap_or_else(|| range(ys));
-    let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(78)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(&panel.x_label)
-        .y_desc(&panel.y_label)
-        .x_labels(8)
-        .y_labels(6)
-        .x_label_formatter(&|v| tick(*v, x1 - x0))
-        .y_label_formatter(&|v| tick(*v, y1 - y0))
-        .label_style(("sans-serif", 12))
-        .axis_desc_style(("sans-serif", 14))
-        .light_line_style(WHITE)
-        .draw()
-        .map_err(err)?;
+    let mut chart = axes(
+        area,
+        [&panel.title, &panel.x_label, &panel.y_label],
+        (x0, x1),
+        (y0, y1),
+        true,
+    )?;
     let inside = |&(x, y): &(f64, f64)| x >= x0 && x <= x1 && y >= y0 && y <= y1;
     let mut legend = false;
     for (i, s) in panel.series.iter().enumerate() {
@@ -282,26 +311,13 @@ pub fn render_category_map(map: &CategoryMap, width: u32, height: u32) -> Result
         root.fill(&WHITE).map_err(err)?;
         let legend_width = 270.min(width / 3);
         let (plot_area, legend_area) = root.split_horizontally(width - legend_width);
-        let mut chart = ChartBuilder::on(&plot_area)
-            .caption(&map.title, ("sans-serif", 18))
-            .margin(12)
-            .x_label_area_size(42)
-            .y_label_area_size(78)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(&map.x_label)
-            .y_desc(&map.y_label)
-            .x_labels(8)
-            .y_labels(8)
-            .x_label_formatter(&|v| tick(*v, x1 - x0))
-            .y_label_formatter(&|v| tick(*v, y1 - y0))
-            .label_style(("sans-serif", 12))
-            .axis_desc_style(("sans-serif", 14))
-            .draw()
-            .map_err(err)?;
+        let mut chart = axes(
+            &plot_area,
+            [&map.title, &map.x_label, &map.y_label],
+            (x0, x1),
+            (y0, y1),
+            false,
+        )?;
         let colour = |k: usize| {
             let (r, g, b) = map.categories.get(k).map_or((0, 0, 0), |c| c.1);
             RGBColor(r, g, b)

@@ -1,18 +1,16 @@
 //! `valve bifurcation`: the brute-force bifurcation diagram, section points against a parameter.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::{Args, ValueEnum};
-use indicatif::{ProgressBar, ProgressStyle};
 use relief_valve::analysis::bifurcation::{Column, Coordinate, Param, Sweep, sweep, trend};
 use relief_valve::analysis::family::linspace;
 use relief_valve::analysis::plot::{Panel, Series, Style, render_svg};
 use relief_valve::analysis::poincare::{ReturnOptions, THESIS_SECTION};
 
 use crate::common::{CliError, CliResult, ModelArgs, SolverArgs};
-use crate::common::{finite, write_text};
+use crate::common::{finite, progress_bar, write_text};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum ParamArg {
@@ -81,19 +79,6 @@ pub struct BifurcationArgs {
     pub solver: SolverArgs,
 }
 
-fn progress_bar(n: usize) -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(n as u64);
-    if let Ok(style) =
-        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} values, eta {eta}")
-    {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    bar
-}
-
 pub fn run(args: &BifurcationArgs) -> CliResult {
     finite("from", args.from)?;
     finite("to", args.to)?;
@@ -131,7 +116,7 @@ pub fn run(args: &BifurcationArgs) -> CliResult {
         continuation: args.continuation,
         chains: args.chains,
     };
-    let bar = progress_bar(args.n);
+    let bar = progress_bar(args.n, "values");
     let started = Instant::now();
     let columns = sweep(&base, &options, &spec, !args.serial, &|| bar.inc(1));
     let wall = started.elapsed().as_secs_f64();

@@ -1,10 +1,11 @@
 //! Flags shared by the subcommands, and the conversion of them into the library's types.
 
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
 use relief_valve::model::{ReliefValve, State, ValveParams};
 use relief_valve::sim::{ImpactPolicy, SimOptions, Simulator};
 use relief_valve::solver::{Method, Tolerances};
@@ -222,4 +223,17 @@ pub fn finite(flag: &str, v: f64) -> CliResult<f64> {
     } else {
         Err(CliError(format!("--{flag} {v} must be finite")))
     }
+}
+
+/// A progress bar of `n` items on stderr, drawn only when stderr is a terminal.
+pub fn progress_bar(n: usize, unit: &str) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(n as u64);
+    let template = format!("{{elapsed_precise}} [{{bar:40}}] {{pos}}/{{len}} {unit}, eta {{eta}}");
+    if let Ok(style) = ProgressStyle::with_template(&template) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
 }

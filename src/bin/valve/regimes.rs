@@ -2,12 +2,11 @@
 //! summary and an SVG map; with `--border K`, the border orbit `q_c(δ)` at K values of δ.
 
 use std::collections::BTreeMap;
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 use relief_valve::analysis::bifurcation::Param;
 use relief_valve::analysis::plot::render_category_map;
 use relief_valve::analysis::poincare::ReturnOptions;
@@ -18,7 +17,9 @@ use relief_valve::analysis::regime_map::{
 };
 
 use crate::bifurcation::ParamArg;
-use crate::common::{CliError, CliResult, ModelArgs, OutputFile, SolverArgs, write_text};
+use crate::common::{
+    CliError, CliResult, ModelArgs, OutputFile, SolverArgs, progress_bar, write_text,
+};
 
 #[derive(Args, Debug)]
 pub struct RegimesArgs {
@@ -83,19 +84,6 @@ pub struct RegimesArgs {
     pub solver: SolverArgs,
 }
 
-fn progress_bar(n: usize) -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(n as u64);
-    if let Ok(style) =
-        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} points, eta {eta}")
-    {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    bar
-}
-
 fn param(p: ParamArg) -> Param {
     match p {
         ParamArg::Q => Param::Q,
@@ -135,7 +123,7 @@ pub fn run(args: &RegimesArgs) -> CliResult {
     // Everything is checked, and the outputs opened, before the first simulation.
     check_map(&plane, &grid, args.force).map_err(|e| CliError(e.to_string()))?;
     let csv = args.output.as_deref().map(OutputFile::create).transpose()?;
-    let bar = progress_bar(grid.len());
+    let bar = progress_bar(grid.len(), "points");
     let started = Instant::now();
     let regimes = regime_map(&plane, &grid, args.force, &|n| bar.inc(n as u64))
         .map_err(|e| CliError(e.to_string()))?;
