@@ -12,6 +12,7 @@ mod homoclinic;
 mod map;
 mod orbit;
 mod poincare;
+mod regimes;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -51,6 +52,8 @@ enum Command {
     Continue(continue_::ContinueArgs),
     /// Search for the Shilnikov homoclinic orbit: manifolds of the equilibrium on a sphere.
     Homoclinic(homoclinic::HomoclinicArgs),
+    /// Regime map over a grid of two parameters (chatter, periodic, chaotic, ...), in parallel.
+    Regimes(regimes::RegimesArgs),
 }
 
 /// Parses the arguments; a usage error is reported in one line with exit status 2.
@@ -91,6 +94,7 @@ fn main() {
         Command::Map(args) => map::run(args),
         Command::Continue(args) => continue_::run(args),
         Command::Homoclinic(args) => homoclinic::run(args),
+        Command::Regimes(args) => regimes::run(args),
     };
     if let Err(common::CliError(message)) = result {
         eprintln!("valve: error: {}", message.replace('\n', " "));
