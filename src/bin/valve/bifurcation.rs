@@ -20,6 +20,17 @@ pub enum ParamArg {
     Kappa,
 }
 
+impl From<ParamArg> for Param {
+    fn from(p: ParamArg) -> Self {
+        match p {
+            ParamArg::Q => Param::Q,
+            ParamArg::Delta => Param::Delta,
+            ParamArg::R => Param::R,
+            ParamArg::Kappa => Param::Kappa,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum CoordinateArg {
     Lift,
@@ -90,12 +101,7 @@ pub fn run(args: &BifurcationArgs) -> CliResult {
     if args.chains == 0 {
         return Err(CliError("--chains must be at least 1".into()));
     }
-    let param = match args.param {
-        ParamArg::Q => Param::Q,
-        ParamArg::Delta => Param::Delta,
-        ParamArg::R => Param::R,
-        ParamArg::Kappa => Param::Kappa,
-    };
+    let param = Param::from(args.param);
     let coordinate = match args.coordinate {
         CoordinateArg::Lift => Coordinate::Lift,
         CoordinateArg::Velocity => Coordinate::Velocity,

@@ -115,15 +115,6 @@ pub struct ContinueArgs {
     pub solver: SolverArgs,
 }
 
-pub fn param_of(arg: ParamArg) -> Param {
-    match arg {
-        ParamArg::Q => Param::Q,
-        ParamArg::Delta => Param::Delta,
-        ParamArg::R => Param::R,
-        ParamArg::Kappa => Param::Kappa,
-    }
-}
-
 fn settings(args: &ContinueArgs) -> CliResult<Settings> {
     let mut s = Settings::for_interval(args.from, args.to);
     if let Some(v) = args.step {
@@ -148,7 +139,7 @@ pub fn branches(args: &ContinueArgs) -> CliResult<Vec<Branch>> {
     finite("from", args.from)?;
     finite("to", args.to)?;
     finite("section", args.section)?;
-    let param = param_of(args.param);
+    let param = Param::from(args.param);
     let base = param.set(&args.model.params()?, args.from);
     param.set(&base, args.to).validate()?;
     let settings = settings(args)?;
@@ -330,7 +321,7 @@ fn run_two_param(args: &ContinueArgs, curve: CurveArg) -> CliResult {
     if args.n == 0 {
         return Err(CliError("--n must be at least 1".into()));
     }
-    let second = param_of(args.second);
+    let second = Param::from(args.second);
     if second == Param::Q {
         return Err(CliError(
             "--second must be delta, r or kappa (q is the first)".into(),

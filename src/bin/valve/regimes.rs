@@ -84,18 +84,10 @@ pub struct RegimesArgs {
     pub solver: SolverArgs,
 }
 
-fn param(p: ParamArg) -> Param {
-    match p {
-        ParamArg::Q => Param::Q,
-        ParamArg::Delta => Param::Delta,
-        ParamArg::R => Param::R,
-    }
-}
-
 pub fn run(args: &RegimesArgs) -> CliResult {
     let base = args.model.params()?;
     let options = args.solver.options()?;
-    let (px, py) = (param(args.x), param(args.y));
+    let (px, py) = (Param::from(args.x), Param::from(args.y));
     let regime = RegimeOptions {
         section: args.section,
         returns: ReturnOptions {
