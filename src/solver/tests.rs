@@ -124,6 +124,17 @@ fn hermite_fallback_is_only_third_order() {
     assert!(e_dense < 1e-3 * e_herm, "{e_dense} vs {e_herm}");
 }
 
+/// Error of an oscillator run from (1, 0) at its current time.
+fn oscillator_error(ig: &Integrator<2>) -> f64 {
+    let t = ig.t();
+    (ig.y()[0] - t.cos()).abs().max((ig.y()[1] + t.sin()).abs())
+}
+
+/// Relative error of an exp(sin t) run from 1 at its current time.
+fn exp_sin_error(ig: &Integrator<1>) -> f64 {
+    (ig.y()[0] - exp_sin(ig.t())).abs() / exp_sin(ig.t())
+}
+
 fn run_to<S: OdeSystem<N>, const N: usize>(ig: &mut Integrator<N>, sys: &S, t_end: f64) {
     while ig.t() < t_end {
         ig.step(sys, t_end).unwrap();
@@ -142,9 +153,7 @@ fn adaptive_runs_meet_the_tolerance_and_dop853_is_cheaper() {
         let mut ig = started(m, tol, &Oscillator, State::<2>::new(1.0, 0.0));
         run_to(&mut ig, &Oscillator, t_end);
         assert_eq!(ig.t(), t_end);
-        let err = (ig.y()[0] - t_end.cos())
-            .abs()
-            .max((ig.y()[1] + t_end.sin()).abs());
+        let err = oscillator_error(&ig);
         let s = ig.stats();
         eprintln!("{m}: error {err:e}, {s:?}");
         assert!(err < 50.0 * tol.rtol, "{m}: error {err:e}");
@@ -152,7 +161,7 @@ fn adaptive_runs_meet_the_tolerance_and_dop853_is_cheaper() {
 
         let mut ig = started(m, tol, &ExpSin, State::<1>::new(1.0));
         run_to(&mut ig, &ExpSin, t_end);
-        let err = (ig.y()[0] - exp_sin(t_end)).abs() / exp_sin(t_end);
+        let err = exp_sin_error(&ig);
         eprintln!("{m}: exp(sin t) relative error {err:e}, {:?}", ig.stats());
         assert!(err < 50.0 * tol.rtol, "{m}: error {err:e}");
     }
@@ -640,9 +649,7 @@ fn taylor_adaptive_runs_meet_the_tolerance_without_rejections() {
     );
     run_to(&mut ig, &SeriesOscillator, t_end);
     assert_eq!(ig.t(), t_end);
-    let err = (ig.y()[0] - t_end.cos())
-        .abs()
-        .max((ig.y()[1] + t_end.sin()).abs());
+    let err = oscillator_error(&ig);
     let s = ig.stats();
     eprintln!("taylor: error {err:e}, {s:?}");
     assert!(err < 50.0 * tol.rtol, "error {err:e}");
@@ -652,7 +659,7 @@ fn taylor_adaptive_runs_meet_the_tolerance_without_rejections() {
 
     let mut ig = started(Method::Taylor, tol, &SeriesExpSin, State::<1>::new(1.0));
     run_to(&mut ig, &SeriesExpSin, t_end);
-    let err = (ig.y()[0] - exp_sin(t_end)).abs() / exp_sin(t_end);
+    let err = exp_sin_error(&ig);
     eprintln!(
         "taylor: exp(sin t) relative error {err:e}, {:?}",
         ig.stats()
@@ -660,17 +667,19 @@ fn taylor_adaptive_runs_meet_the_tolerance_without_rejections() {
     assert!(err < 50.0 * tol.rtol, "error {err:e}");
 }
 
+/// The Taylor method on exp(sin t) after `steps` steps at the default tolerance.
+fn taylor_exp_sin(steps: usize) -> Integrator<1> {
+    let tol = Tolerances::default();
+    let mut ig = started(Method::Taylor, tol, &SeriesExpSin, State::<1>::new(1.0));
+    for _ in 0..steps {
+        ig.step(&SeriesExpSin, 50.0).unwrap();
+    }
+    ig
+}
+
 #[test]
 fn taylor_dense_output_is_the_polynomial_of_the_step() {
-    let mut ig = started(
-        Method::Taylor,
-        Tolerances::default(),
-        &SeriesExpSin,
-        State::<1>::new(1.0),
-    );
-    for _ in 0..4 {
-        ig.step(&SeriesExpSin, 10.0).unwrap();
-    }
+    let ig = taylor_exp_sin(4);
     let (t0, t1) = (ig.t_prev(), ig.t());
     let c = ig.polynomial().unwrap();
     for theta in [0.0, 0.3, 0.7, 1.0] {
@@ -702,15 +711,7 @@ fn taylor_refuses_a_system_without_series_and_restores_bit_identically() {
     assert_eq!(ig.step(&Oscillator, 1.0), Err(SolverError::NoSeries));
     assert_eq!(ig.t(), 0.0);
 
-    let mut a = started(
-        Method::Taylor,
-        Tolerances::default(),
-        &SeriesExpSin,
-        State::<1>::new(1.0),
-    );
-    for _ in 0..7 {
-        a.step(&SeriesExpSin, 50.0).unwrap();
-    }
+    let mut a = taylor_exp_sin(7);
     let json = serde_json::to_string(&a).unwrap();
     let mut b: Integrator<1> = serde_json::from_str(&json).unwrap();
     let tm = 0.5 * (a.t_prev() + a.t());
