@@ -10,7 +10,7 @@ use relief_valve::model::{
     BouncingBall, DomainError, HybridModel, ReliefValve, SeriesModel, State, ValveParams,
 };
 use relief_valve::sim::{
-    Crossing, Event, EventKind, Mode, Observer, Section, SimOptions, Simulator,
+    Crossing, Event, EventKind, ImpactPolicy, Mode, Observer, Section, SimOptions, Simulator,
 };
 use relief_valve::solver::{Method, Tolerances};
 
@@ -231,4 +231,64 @@ fn one_step_spanning_two_falls_reports_both_in_order() {
     sim.advance_to(5.0, &mut seen).unwrap();
     assert_eq!(seen.0.len(), 1, "{:?}", seen.0);
     assert!((seen.0[0].0 - 2.0).abs() < 1e-14);
+}
+
+/// The bouncing ball without its series recurrences: a model that does not opt in.
+#[derive(Clone, Copy, PartialEq)]
+struct PlainBall(BouncingBall);
+
+impl HybridModel<2> for PlainBall {
+    fn flight_field(&self, y: &State<2>) -> State<2> {
+        self.0.flight_field(y)
+    }
+    fn stick_field(&self, y: &State<2>) -> State<2> {
+        self.0.stick_field(y)
+    }
+    fn impact(&self, y: &State<2>) -> State<2> {
+        self.0.impact(y)
+    }
+    fn bypass(&self, y: &State<2>) -> BypassVerdict<2> {
+        self.0.bypass(y)
+    }
+    fn stick_state(&self, y: &State<2>) -> State<2> {
+        self.0.stick_state(y)
+    }
+    fn release_indicator(&self, y: &State<2>) -> f64 {
+        self.0.release_indicator(y)
+    }
+    fn release_state(&self, y: &State<2>) -> State<2> {
+        self.0.release_state(y)
+    }
+    fn check_state(&self, y: &State<2>) -> Result<(), DomainError> {
+        self.0.check_state(y)
+    }
+}
+
+#[test]
+fn a_model_without_series_runs_dop853_under_the_taylor_method() {
+    let ball = PlainBall(BouncingBall {
+        gravity: 9.8,
+        r: 0.8,
+        bypass_tolerance: 1e-9,
+    });
+    let run = |method| {
+        // Every impact resolved (the ball's bypass would apply at the first).
+        let options = SimOptions {
+            impacts: ImpactPolicy {
+                bypass: false,
+                settle_speed: 1e-3,
+            },
+            ..options(method, 1e-10)
+        };
+        let mut sim = Simulator::new(ball, 0.0, State::<2>::new(1.0, 0.0), options).unwrap();
+        let mut events: Vec<Event<2>> = Vec::new();
+        sim.advance_to(5.0, &mut events).unwrap();
+        (events, sim.counts())
+    };
+    assert_eq!(Method::default(), Method::Taylor);
+    let (taylor, taylor_counts) = run(Method::Taylor);
+    let (dop853, dop853_counts) = run(Method::Dop853);
+    assert!(taylor.len() > 3, "{taylor:?}");
+    assert_eq!(taylor, dop853);
+    assert_eq!(taylor_counts, dop853_counts);
 }
