@@ -3,8 +3,8 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use relief_valve::model::{ReliefValve, State, ValveParams};
-use relief_valve::sim::{SimOptions, Simulator};
+use relief_valve::model::{PRESSURE, ReliefValve, State, ValveParams};
+use relief_valve::sim::{Crossing, Section, SimOptions, Simulator};
 use relief_valve::solver::Method;
 
 struct Counting;
@@ -26,10 +26,21 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn advancing_allocates_nothing() {
-    for method in Method::ALL {
+    // Every method, without and with a Poincaré section (located on the Taylor polynomial by
+    // root isolation, on the Runge–Kutta dense output by bracketing).
+    let section = Section {
+        component: PRESSURE,
+        value: 9.8,
+        direction: Crossing::Falling,
+    };
+    for (method, section) in Method::ALL
+        .into_iter()
+        .flat_map(|m| [(m, None), (m, Some(section))])
+    {
         let params = ValveParams::default();
         let options = SimOptions {
             method,
+            section,
             ..SimOptions::default()
         };
         let start = State::<3>::from(params.release_state());
@@ -44,7 +55,7 @@ fn advancing_allocates_nothing() {
         assert_eq!(
             after - before,
             0,
-            "{method}: {} allocations",
+            "{method}, section {section:?}: {} allocations",
             after - before
         );
     }
