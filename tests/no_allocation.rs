@@ -1,6 +1,7 @@
 //! The event loop does not allocate: a long run with events allocates nothing once started.
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use relief_valve::model::{PRESSURE, ReliefValve, State, ValveParams};
@@ -11,9 +12,18 @@ struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Only the test's own thread is counted: the test harness's main thread allocates now and
+    /// then while a test runs (measured: 4 allocations in about half of the runs that took over
+    /// 0.15 s on a loaded machine), which is not the simulator's doing.
+    static COUNTED: Cell<bool> = const { Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        if COUNTED.try_with(Cell::get).unwrap_or(false) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -47,9 +57,11 @@ fn advancing_allocates_nothing() {
         let mut sim =
             Simulator::new(ReliefValve::new(params).unwrap(), 0.0, start, options).unwrap();
         let before = ALLOCATIONS.load(Ordering::Relaxed);
+        COUNTED.set(true);
         for k in 1..=1000 {
             sim.advance_to(f64::from(k) * 0.02, &mut ()).unwrap();
         }
+        COUNTED.set(false);
         let after = ALLOCATIONS.load(Ordering::Relaxed);
         assert!(sim.counts().impacts > 100 && sim.counts().bypasses >= 5);
         assert_eq!(
