@@ -109,7 +109,6 @@ quantity!(PUMP_FLOW, "pump_flow", "m3/s", "pump_flow >= 0 m3/s", |v| v
 
 /// The valve itself: plug, spring, seat, orifice and fluid density (all port forms share it).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct PoppetValve {
     /// Moving mass m (plug plus about a third of the spring) [kg].
     pub mass: f64,
@@ -134,9 +133,7 @@ pub struct PoppetValve {
 
 /// The volume + valve of hydraulics.md §1: the valve and the compliant volume upstream of it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct VolumeValve {
-    #[serde(flatten)]
     pub valve: PoppetValve,
     /// Effective bulk modulus E of fluid and walls [Pa].
     pub bulk_modulus: f64,

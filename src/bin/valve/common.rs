@@ -5,6 +5,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use relief_valve::hydraulics::{PoppetValve, VolumeValve};
 use relief_valve::model::{ReliefValve, State, ValveParams};
 use relief_valve::sim::{ImpactPolicy, SimOptions, Simulator};
 use relief_valve::solver::{Method, Tolerances};
@@ -221,5 +222,109 @@ pub fn finite(flag: &str, v: f64) -> CliResult<f64> {
         Ok(v)
     } else {
         Err(CliError(format!("--{flag} {v} must be finite")))
+    }
+}
+
+/// An SI parameter file (hydraulics.md §1): TOML, or JSON when the name ends in `.json`.
+/// Restitution and bypass tolerance default to model.md's; the initial state to the release.
+#[derive(Debug, Clone, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SiFile {
+    /// Moving mass [kg].
+    pub mass: f64,
+    /// Spring stiffness [N/m].
+    pub stiffness: f64,
+    /// Viscous damping [N·s/m].
+    pub damping: f64,
+    /// Set pressure [Pa].
+    pub set_pressure: f64,
+    /// Seat diameter [m].
+    pub seat_diameter: f64,
+    /// Discharge coefficient [1].
+    pub discharge_coefficient: f64,
+    /// Fluid density [kg/m³].
+    pub density: f64,
+    /// Effective bulk modulus [Pa].
+    pub bulk_modulus: f64,
+    /// Volume upstream of the valve [m³].
+    pub volume: f64,
+    /// Pump flow into the volume [m³/s].
+    pub pump_flow: f64,
+    #[serde(default = "default_restitution")]
+    pub restitution: f64,
+    #[serde(default = "default_bypass_tolerance")]
+    pub bypass_tolerance: f64,
+    /// Initial lift [m], velocity [m/s] and pressure [Pa] (default: the release state).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lift: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure: Option<f64>,
+}
+
+fn default_restitution() -> f64 {
+    PoppetValve::EXAMPLE.restitution
+}
+
+fn default_bypass_tolerance() -> f64 {
+    PoppetValve::EXAMPLE.bypass_tolerance
+}
+
+impl SiFile {
+    pub fn read(path: &Path) -> CliResult<Self> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| CliError(format!("cannot read {}: {e}", path.display())))?;
+        let json = path.extension().is_some_and(|e| e == "json");
+        let parsed = if json {
+            serde_json::from_str(&text).map_err(|e| e.to_string())
+        } else {
+            toml::from_str(&text).map_err(|e| e.to_string())
+        };
+        parsed.map_err(|e| CliError(format!("{}: {e}", path.display())))
+    }
+
+    /// The validated volume + valve and pump flow.
+    pub fn volume_valve(&self) -> CliResult<(VolumeValve, f64)> {
+        let vv = VolumeValve {
+            valve: PoppetValve {
+                mass: self.mass,
+                stiffness: self.stiffness,
+                damping: self.damping,
+                set_pressure: self.set_pressure,
+                seat_diameter: self.seat_diameter,
+                discharge_coefficient: self.discharge_coefficient,
+                density: self.density,
+                restitution: self.restitution,
+                bypass_tolerance: self.bypass_tolerance,
+            },
+            bulk_modulus: self.bulk_modulus,
+            volume: self.volume,
+        };
+        vv.validate()?;
+        relief_valve::hydraulics::si_params::validate_pump_flow(self.pump_flow)?;
+        Ok((vv, self.pump_flow))
+    }
+
+    /// The file of a volume + valve and pump flow.
+    pub fn of(vv: &VolumeValve, pump_flow: f64) -> Self {
+        let v = &vv.valve;
+        Self {
+            mass: v.mass,
+            stiffness: v.stiffness,
+            damping: v.damping,
+            set_pressure: v.set_pressure,
+            seat_diameter: v.seat_diameter,
+            discharge_coefficient: v.discharge_coefficient,
+            density: v.density,
+            bulk_modulus: vv.bulk_modulus,
+            volume: vv.volume,
+            pump_flow,
+            restitution: v.restitution,
+            bypass_tolerance: v.bypass_tolerance,
+            lift: None,
+            velocity: None,
+            pressure: None,
+        }
     }
 }

@@ -10,6 +10,7 @@ mod family;
 mod map;
 mod orbit;
 mod poincare;
+mod scale;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -45,6 +46,8 @@ enum Command {
     Equilibrium(equilibrium::EquilibriumArgs),
     /// The approximate 1-D Poincaré map at the border orbit: fitted constants and plots.
     Map(map::MapArgs),
+    /// Reference scales and dimensionless groups of an SI valve, or the SI valve of a point.
+    Scale(scale::ScaleArgs),
 }
 
 /// Parses the arguments; a usage error is reported in one line with exit status 2.
@@ -83,6 +86,7 @@ fn main() {
         Command::Bifurcation(args) => bifurcation::run(args),
         Command::Equilibrium(args) => equilibrium::run(args),
         Command::Map(args) => map::run(args),
+        Command::Scale(args) => scale::run(args),
     };
     if let Err(common::CliError(message)) = result {
         eprintln!("valve: error: {}", message.replace('\n', " "));

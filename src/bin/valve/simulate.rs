@@ -1,14 +1,17 @@
-//! `valve simulate`: a run with samples, events and a summary.
+//! `valve simulate`: a run with samples, events and a summary; dimensionless (model.md) from
+//! the flags, or in SI (hydraulics.md §1) from a parameter file (`--params`), run as the same
+//! model through the exact scaling and written back in SI units.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
-use relief_valve::model::{LIFT, PRESSURE, State, VELOCITY, flight};
-use relief_valve::sim::{Event, Mode, Observer};
+use relief_valve::hydraulics::{Scales, to_dimensionless};
+use relief_valve::model::{LIFT, PRESSURE, ReliefValve, State, VELOCITY, flight};
+use relief_valve::sim::{Event, Mode, Observer, Simulator};
 
 use crate::common::{
-    CliError, CliResult, InitialArgs, ModelArgs, OutputFile, SolverArgs, simulator,
+    CliError, CliResult, InitialArgs, ModelArgs, OutputFile, SiFile, SolverArgs, simulator,
 };
 
 /// More samples than this is a mistake (about 10 GB of CSV), not a request.
@@ -16,13 +19,18 @@ const MAX_SAMPLES: f64 = 1e8;
 
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
-    /// End time of the run.
+    /// End time of the run (seconds with --params).
     #[arg(long)]
     pub t_end: f64,
-    /// Sample interval of --output.
+    /// Sample interval of --output (seconds with --params).
     #[arg(long, default_value_t = 0.001)]
     pub dt: f64,
-    /// CSV of samples: time,lift,velocity,pressure,valve_flow,mode.
+    /// An SI parameter file (TOML, or JSON by its .json name; see examples/valve-si.toml): the
+    /// run, its outputs and the summary are in SI units. Replaces the model and initial flags.
+    #[arg(long, conflicts_with_all = ["q", "delta", "r", "kappa", "beta", "eps", "lift", "velocity", "pressure"])]
+    pub params: Option<PathBuf>,
+    /// CSV of samples: time,lift,velocity,pressure,valve_flow,mode (with --params, each header
+    /// carries its unit: time [s],lift [m],...).
     #[arg(long)]
     pub output: Option<PathBuf>,
     /// CSV of events: time,kind,lift,velocity,pressure (the state just before the event).
@@ -39,8 +47,78 @@ pub struct SimulateArgs {
     pub initial: InitialArgs,
 }
 
+/// The units the outputs are written in.
+#[derive(Debug, Clone, Copy)]
+enum Units {
+    /// model.md's, as the simulator runs.
+    Dimensionless,
+    /// SI, through the scales of the parameter file's valve.
+    Si(Scales),
+}
+
+impl Units {
+    fn time(&self, t: f64) -> f64 {
+        match self {
+            Units::Dimensionless => t,
+            Units::Si(s) => t * s.t_ref,
+        }
+    }
+
+    /// The model time of an SI time.
+    fn model_time(&self, t: f64) -> f64 {
+        match self {
+            Units::Dimensionless => t,
+            Units::Si(s) => t / s.t_ref,
+        }
+    }
+
+    /// (lift, velocity, pressure, valve flow).
+    fn values(&self, y: &State<3>) -> [f64; 4] {
+        let flow = flight::valve_flow(y);
+        match self {
+            Units::Dimensionless => [y[LIFT], y[VELOCITY], y[PRESSURE], flow],
+            Units::Si(s) => {
+                let si = s.to_si(y);
+                [si[0], si[1], si[2], flow * s.q_ref]
+            }
+        }
+    }
+
+    /// A column name with its unit.
+    fn column(&self, name: &str, unit: &str) -> String {
+        match self {
+            Units::Dimensionless => name.to_string(),
+            Units::Si(_) => format!("{name} [{unit}]"),
+        }
+    }
+
+    fn sample_header(&self) -> String {
+        [
+            self.column("time", "s"),
+            self.column("lift", "m"),
+            self.column("velocity", "m/s"),
+            self.column("pressure", "Pa"),
+            self.column("valve_flow", "m3/s"),
+            "mode".to_string(),
+        ]
+        .join(",")
+    }
+
+    fn event_header(&self) -> String {
+        [
+            self.column("time", "s"),
+            "kind".to_string(),
+            self.column("lift", "m"),
+            self.column("velocity", "m/s"),
+            self.column("pressure", "Pa"),
+        ]
+        .join(",")
+    }
+}
+
 /// Writes samples and events as they come; the first write error is kept and reported.
 struct CsvWriter {
+    units: Units,
     samples: Option<OutputFile>,
     events: Option<OutputFile>,
     error: Option<std::io::Error>,
@@ -56,36 +134,54 @@ impl CsvWriter {
 
 impl Observer<3> for CsvWriter {
     fn on_event(&mut self, e: &Event<3>) {
+        let (t, [x, v, p, _]) = (self.units.time(e.time), self.units.values(&e.before));
         if let Some(out) = self.events.as_mut() {
-            let y = &e.before;
-            let line = writeln!(
-                out.writer(),
-                "{},{},{},{},{}",
-                e.time,
-                e.kind.name(),
-                y[LIFT],
-                y[VELOCITY],
-                y[PRESSURE]
-            );
+            let line = writeln!(out.writer(), "{t},{},{x},{v},{p}", e.kind.name());
             self.keep(line);
         }
     }
 
     fn on_sample(&mut self, t: f64, y: &State<3>, mode: Mode) {
+        let (t, [x, v, p, q]) = (self.units.time(t), self.units.values(y));
         if let Some(out) = self.samples.as_mut() {
-            let line = writeln!(
-                out.writer(),
-                "{},{},{},{},{},{}",
-                t,
-                y[LIFT],
-                y[VELOCITY],
-                y[PRESSURE],
-                flight::valve_flow(y),
-                mode.name()
-            );
+            let line = writeln!(out.writer(), "{t},{x},{v},{p},{q},{}", mode.name());
             self.keep(line);
         }
     }
+}
+
+/// The SI run of a parameter file: the thesis model in scaled variables, and its scales.
+fn si_simulator(
+    path: &Path,
+    solver: &crate::common::SolverArgs,
+) -> CliResult<(Simulator<ReliefValve, 3>, Units)> {
+    let file = SiFile::read(path)?;
+    let (vv, pump_flow) = file.volume_valve()?;
+    let (params, scales) = to_dimensionless(&vv, pump_flow)?;
+    let unit = |name: &str, value: f64, unit: &str, ok: bool| {
+        if value.is_finite() && ok {
+            Ok(())
+        } else {
+            Err(CliError(format!(
+                "{name} = {value} {unit} is outside its domain"
+            )))
+        }
+    };
+    let (x, v) = (file.lift.unwrap_or(0.0), file.velocity.unwrap_or(0.0));
+    unit("lift", x, "m", x >= 0.0)?;
+    unit("velocity", v, "m/s", true)?;
+    // Without a pressure, the release state (0, 0, δ) exactly: p_set/p_ref may round a hair
+    // below δ, which would start in stick.
+    let y3 = match file.pressure {
+        Some(p) => {
+            unit("pressure", p, "Pa", p >= 0.0)?;
+            p / scales.p_ref
+        }
+        None => params.delta,
+    };
+    let start = State::<3>::new(x / scales.x_ref, v / scales.v_ref(), y3);
+    let sim = Simulator::new(ReliefValve::new(params)?, 0.0, start, solver.options()?)?;
+    Ok((sim, Units::Si(scales)))
 }
 
 pub fn run(args: &SimulateArgs) -> CliResult {
@@ -109,23 +205,37 @@ pub fn run(args: &SimulateArgs) -> CliResult {
             args.t_end / args.dt
         )));
     }
-    let mut sim = simulator(&args.model, &args.solver, &args.initial)?;
+    let (mut sim, units) = match &args.params {
+        Some(path) => si_simulator(path, &args.solver)?,
+        None => (
+            simulator(&args.model, &args.solver, &args.initial)?,
+            Units::Dimensionless,
+        ),
+    };
     // Open the outputs first, so an unwritable path fails before the run.
     let mut writer = CsvWriter {
+        units,
         samples: args.output.as_deref().map(OutputFile::create).transpose()?,
         events: args.events.as_deref().map(OutputFile::create).transpose()?,
         error: None,
     };
     if let Some(out) = writer.samples.as_mut() {
-        writeln!(out.writer(), "time,lift,velocity,pressure,valve_flow,mode")?;
+        writeln!(out.writer(), "{}", units.sample_header())?;
     }
     if let Some(out) = writer.events.as_mut() {
-        writeln!(out.writer(), "time,kind,lift,velocity,pressure")?;
+        writeln!(out.writer(), "{}", units.event_header())?;
+    }
+    let (mut t_end, dt) = (units.model_time(args.t_end), units.model_time(args.dt));
+    // An end time on the sample grid stays on it through the scaling's rounding, so the last
+    // sample is written.
+    let n = (t_end / dt).round();
+    if (n * dt - t_end).abs() <= 1e-12 * t_end {
+        t_end = t_end.max(n * dt);
     }
     if writer.samples.is_some() {
-        sim.advance_sampled(args.t_end, args.dt, &mut writer)?;
+        sim.advance_sampled(t_end, dt, &mut writer)?;
     } else {
-        sim.advance_to(args.t_end, &mut writer)?;
+        sim.advance_to(t_end, &mut writer)?;
     }
     if let Some(e) = writer.error.take() {
         return Err(e.into());
@@ -137,15 +247,23 @@ pub fn run(args: &SimulateArgs) -> CliResult {
         file.finish()?;
     }
     if args.summary {
-        let y = sim.state();
-        let summary = serde_json::json!({
-            "time": sim.time(),
+        let [lift, velocity, pressure, valve_flow] = units.values(sim.state());
+        let mut summary = serde_json::json!({
+            "time": units.time(sim.time()),
             "mode": sim.mode().name(),
-            "lift": y[LIFT],
-            "velocity": y[VELOCITY],
-            "pressure": y[PRESSURE],
+            "lift": lift,
+            "velocity": velocity,
+            "pressure": pressure,
+            "valve_flow": valve_flow,
             "counts": sim.counts(),
         });
+        if let Units::Si(scales) = units {
+            summary["units"] = serde_json::json!({
+                "time": "s", "lift": "m", "velocity": "m/s", "pressure": "Pa", "valve_flow": "m3/s"
+            });
+            summary["scales"] = serde_json::to_value(scales)?;
+            summary["groups"] = serde_json::to_value(sim.model().params)?;
+        }
         println!("{summary}");
     }
     Ok(())
