@@ -409,8 +409,9 @@ impl<M: FmiModel> Instance<M> {
             let v = self.lookup(VarType::Real, *vr)?;
             self.check_settable(v)?;
             if !value.is_finite() {
+                let unit = v.unit.map(|u| format!(" {u}")).unwrap_or_default();
                 return Err(Fault::refuse(format!(
-                    "{} = {value} is not a finite number",
+                    "{} = {value}{unit} is not a finite number",
                     v.name
                 )));
             }
