@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use super::relief_valve::sim_options;
 use super::si_variables::{self as si, SiVar};
-use super::units::{MODE, SI_UNITS, mode_value};
+use super::units::{MODE, SI_UNITS, event_message, mode_value, saturating_i32};
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Role, Variable};
@@ -273,14 +273,13 @@ impl<F: PortForm> PortFmu<F> {
 
     fn describe(&self, e: &Event<2>) -> String {
         let s = self.scales();
-        format!(
-            "{} at t = {:.17e}: ({:e} m, {:e} m/s) -> ({:e} m, {:e} m/s)",
-            e.kind.name(),
+        let si = |y: &State<2>| [y[0] * s.x_ref, y[1] * s.v_ref()];
+        event_message(
+            e.kind,
             e.time * s.t_ref,
-            e.before[0] * s.x_ref,
-            e.before[1] * s.v_ref(),
-            e.after[0] * s.x_ref,
-            e.after[1] * s.v_ref()
+            &si(&e.before),
+            &si(&e.after),
+            &["m", "m/s"],
         )
     }
 
@@ -293,10 +292,6 @@ impl<F: PortForm> PortFmu<F> {
             self.counts = sim.counts();
         }
     }
-}
-
-fn saturating_i32(n: u64) -> i32 {
-    i32::try_from(n).unwrap_or(i32::MAX)
 }
 
 impl<F: PortForm> FmiModel for PortFmu<F> {

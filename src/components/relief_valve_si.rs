@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use super::relief_valve::ValveFmu;
 use super::relief_valve::variables::Var;
 use super::si_variables::{self as si, SiVar};
-use super::units::{MODE, SI_UNITS};
+use super::units::{MODE, SI_UNITS, event_message};
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Variable, derivative, event_indicator, output_state, with_unit};
@@ -249,17 +249,8 @@ impl ValveSiFmu {
     /// An event in SI units, for the `logEvents` category.
     fn describe(&self, e: &Event<3>) -> String {
         let (b, a) = (self.scales.to_si(&e.before), self.scales.to_si(&e.after));
-        format!(
-            "{} at t = {:.17e}: ({:e} m, {:e} m/s, {:e} Pa) -> ({:e} m, {:e} m/s, {:e} Pa)",
-            e.kind.name(),
-            e.time * self.scales.t_ref,
-            b[0],
-            b[1],
-            b[2],
-            a[0],
-            a[1],
-            a[2]
-        )
+        let t = e.time * self.scales.t_ref;
+        event_message(e.kind, t, &b, &a, &["m", "m/s", "Pa"])
     }
 }
 

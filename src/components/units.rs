@@ -70,3 +70,39 @@ pub fn mode_value(mode: crate::sim::Mode) -> i32 {
         crate::sim::Mode::Stick => 1,
     }
 }
+
+/// An event as the `logEvents` category shows it (the fmpy tests parse `<kind> at t = <time>:`):
+/// the state before and after, each value followed by its unit (none when dimensionless).
+pub fn event_message(
+    kind: crate::sim::EventKind,
+    time: f64,
+    before: &[f64],
+    after: &[f64],
+    units: &[&str],
+) -> String {
+    let state = |values: &[f64]| {
+        values
+            .iter()
+            .zip(units.iter().chain(std::iter::repeat(&"")))
+            .map(|(v, u)| {
+                if u.is_empty() {
+                    format!("{v:e}")
+                } else {
+                    format!("{v:e} {u}")
+                }
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    format!(
+        "{} at t = {time:.17e}: ({}) -> ({})",
+        kind.name(),
+        state(before),
+        state(after)
+    )
+}
+
+/// The count of an event counter as an FMI Integer (saturating).
+pub fn saturating_i32(n: u64) -> i32 {
+    i32::try_from(n).unwrap_or(i32::MAX)
+}

@@ -8,6 +8,7 @@ pub mod variables;
 use serde::{Deserialize, Serialize};
 
 use self::variables::{DESCRIPTION, VARIABLES, Var, start};
+use crate::components::units::{event_message, saturating_i32};
 use crate::fmi::description::Description;
 use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::Variable;
@@ -75,21 +76,7 @@ impl crate::sim::Observer<3> for StepEvents {
 }
 
 fn describe(e: &Event<3>) -> String {
-    format!(
-        "{} at t = {:.17e}: ({:e}, {:e}, {:e}) -> ({:e}, {:e}, {:e})",
-        e.kind.name(),
-        e.time,
-        e.before[LIFT],
-        e.before[VELOCITY],
-        e.before[PRESSURE],
-        e.after[LIFT],
-        e.after[VELOCITY],
-        e.after[PRESSURE]
-    )
-}
-
-fn saturating_i32(n: u64) -> i32 {
-    i32::try_from(n).unwrap_or(i32::MAX)
+    event_message(e.kind, e.time, e.before.as_slice(), e.after.as_slice(), &[])
 }
 
 impl ValveFmu {
