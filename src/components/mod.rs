@@ -6,18 +6,24 @@
 //!
 //! # Adding an FMU
 //!
-//! 1. Write `src/components/<name>.rs` (or a folder `<name>/`): a key enum `Var`, the table
-//!    `VARIABLES: &[Variable<Var>]` made with the row helpers of [`crate::fmi::variables`]
-//!    (`parameter`, `input`, `state`, `derivative`, `output`, `enumeration`, …; value
-//!    references unique within the table), a [`Description`](crate::fmi::description::Description)
-//!    (a unique `model_identifier`, capabilities, default experiment, units,
-//!    enumeration types), and a `Clone + Serialize + Deserialize` struct implementing
-//!    [`FmiModel`](crate::fmi::model_interface::FmiModel) by calling the physics, never restating it.
+//! 1. Write `src/components/<name>.rs` (or a folder `<name>/`): a key enum (or reuse
+//!    [`si_variables::SiVar`]), the table `VARIABLES: &[Variable<Key>]` made with the row helpers
+//!    of [`crate::fmi::variables`] (`parameter`, `calculated_parameter`, `input`, `state`,
+//!    `output_state`, `derivative`, `output`, `enumeration`, `with_unit`, …; value references
+//!    unique within the table; the SI rows of [`si_variables`] can be taken as they are), a
+//!    [`Description`](crate::fmi::description::Description) (a unique `model_identifier`,
+//!    capabilities, default experiment, [`units::SI_UNITS`], [`units::MODE`] for a valve's
+//!    mode), and a `Clone + Serialize + Deserialize` struct implementing
+//!    [`FmiModel`](crate::fmi::model_interface::FmiModel) by calling the physics
+//!    (`crate::model`, `crate::hydraulics`), never restating it. Log events with
+//!    [`units::event_message`].
 //! 2. Add `adapter::<YourModel>()` to [`ADAPTERS`].
 //! 3. `cargo run --release -p fmu-build -- --update-model-description` writes the checked-in
-//!    `modelDescription/<modelIdentifier>/…` files; the tests `fmi_model_description` (every
-//!    adapter's table and units are consistent, the checked-in files are current) and
-//!    `fmi_fuzz` (every adapter survives random calls) cover it from then on.
+//!    `modelDescription/<modelIdentifier>/fmi2|fmi3/modelDescription.xml`; the tests
+//!    `fmi_model_description` (every adapter's table, units and types are consistent, the
+//!    checked-in files are current, identifiers and tokens unique), `fmi_fuzz` (every adapter
+//!    survives random calls without panic or leak) and `fmi_si` (every adapter restores its
+//!    serialized FMU state bit for bit) cover it from then on.
 
 pub mod relief_valve;
 pub mod relief_valve_port;

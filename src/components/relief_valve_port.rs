@@ -3,10 +3,10 @@
 //! the valve runs as `crate::hydraulics::PortValve` on the native simulator (events and chatter
 //! bypass on the 2-D state (x, v)).
 //!
-//! - `ReliefValvePressure`: inputs inlet pressure and back pressure [Pa]; outputs valve flow
-//!   [m³/s], lift [m], velocity [m/s], mode.
-//! - `ReliefValveTLM`: inputs the wave variable c [Pa] and the characteristic impedance Zc
-//!   [Pa·s/m³] of a line end; outputs the port pressure p = c − Zc·Qv [Pa] and the valve flow.
+//! - `ReliefValvePressure`: inputs inlet pressure and back pressure (Pa); outputs valve flow
+//!   (m³/s), lift (m), velocity (m/s), mode.
+//! - `ReliefValveTLM`: inputs the wave variable c (Pa) and the characteristic impedance Zc
+//!   (Pa·s/m³) of a line end; outputs the port pressure p = c − Zc·Qv (Pa) and the valve flow.
 
 use std::marker::PhantomData;
 

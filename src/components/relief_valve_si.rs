@@ -1,5 +1,5 @@
-//! The volume + valve in SI units (hydraulics.md §1, port form 1): input pump flow [m³/s];
-//! outputs pressure [Pa], valve flow [m³/s], lift [m], velocity [m/s], mode. It IS the thesis
+//! The volume + valve in SI units (hydraulics.md §1, port form 1): input pump flow (m³/s);
+//! outputs pressure (Pa), valve flow (m³/s), lift (m), velocity (m/s), mode. It IS the thesis
 //! FMU ([`ValveFmu`]) in scaled variables (hydraulics.md §2): this adapter maps parameters,
 //! states, inputs, outputs, time and derivatives through [`Scales`] and delegates everything
 //! else, so chatter, bypass, events, Model Exchange and Co-Simulation are the same code.

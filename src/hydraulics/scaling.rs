@@ -21,13 +21,13 @@ pub const CONVENTIONAL_DELTA: f64 = 10.0;
 /// The reference scales of a valve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Scales {
-    /// Length scale x_ref [m].
+    /// Length scale x_ref (m).
     pub x_ref: f64,
-    /// Time scale t_ref = √(m/k) [s].
+    /// Time scale t_ref = √(m/k) (s).
     pub t_ref: f64,
-    /// Pressure scale p_ref = k·x_ref/A [Pa].
+    /// Pressure scale p_ref = k·x_ref/A (Pa).
     pub p_ref: f64,
-    /// Flow scale q_ref = Cq·x_ref·√p_ref [m³/s].
+    /// Flow scale q_ref = Cq·x_ref·√p_ref (m³/s).
     pub q_ref: f64,
 }
 
@@ -50,12 +50,12 @@ impl Scales {
         Scales::with_length(valve, valve.precompression() / CONVENTIONAL_DELTA)
     }
 
-    /// The velocity scale x_ref/t_ref [m/s].
+    /// The velocity scale x_ref/t_ref (m/s).
     pub fn v_ref(&self) -> f64 {
         self.x_ref / self.t_ref
     }
 
-    /// The SI state `(x [m], v [m/s], p [Pa])` of a dimensionless one `(y1, y2, y3)`.
+    /// The SI state `(x (m), v (m/s), p (Pa))` of a dimensionless one `(y1, y2, y3)`.
     pub fn to_si(&self, y: &State<3>) -> [f64; 3] {
         [y[0] * self.x_ref, y[1] * self.v_ref(), y[2] * self.p_ref]
     }
@@ -96,7 +96,7 @@ pub fn beta(bulk_modulus: f64, volume: f64, scales: &Scales) -> f64 {
     bulk_modulus * scales.q_ref * scales.t_ref / (volume * scales.p_ref)
 }
 
-/// The groups of the volume + valve at pump flow Q [m³/s], for the length scale `x_ref`.
+/// The groups of the volume + valve at pump flow Q (m³/s), for the length scale `x_ref`.
 pub fn groups_with_length(vv: &VolumeValve, pump_flow: f64, x_ref: f64) -> Groups {
     let scales = Scales::with_length(&vv.valve, x_ref);
     let (kappa, delta) = valve_groups(&vv.valve, &scales);
@@ -154,7 +154,7 @@ pub fn to_dimensionless(
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Physical {
-    /// Spring precompression x0 [m].
+    /// Spring precompression x0 (m).
     pub precompression: f64,
     pub mass: f64,
     pub stiffness: f64,
@@ -164,7 +164,7 @@ pub struct Physical {
     pub bulk_modulus: f64,
 }
 
-/// The SI volume + valve and pump flow Q [m³/s] of a dimensionless point (κ, δ, β, q, r, ε)
+/// The SI volume + valve and pump flow Q (m³/s) of a dimensionless point (κ, δ, β, q, r, ε)
 /// and the physical quantities `given`: x_ref = x0/δ, c = κ·√(k·m), p_set = k·x0/A,
 /// V = E·q_ref·t_ref/(β·p_ref), Q = q·q_ref.
 pub fn from_dimensionless(

@@ -110,24 +110,24 @@ quantity!(PUMP_FLOW, "pump_flow", "m3/s", "pump_flow >= 0 m3/s", |v| v
 /// The valve itself: plug, spring, seat, orifice and fluid density (all port forms share it).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PoppetValve {
-    /// Moving mass m (plug plus about a third of the spring) [kg].
+    /// Moving mass m (plug plus about a third of the spring) (kg).
     pub mass: f64,
-    /// Spring stiffness k [N/m].
+    /// Spring stiffness k (N/m).
     pub stiffness: f64,
-    /// Viscous damping c [N·s/m].
+    /// Viscous damping c (N·s/m).
     pub damping: f64,
-    /// Set pressure p_set = k·x0/A [Pa].
+    /// Set pressure p_set = k·x0/A (Pa).
     pub set_pressure: f64,
-    /// Seat diameter D [m]; the pressure acts on A = π·D²/4.
+    /// Seat diameter D (m); the pressure acts on A = π·D²/4.
     pub seat_diameter: f64,
-    /// Discharge coefficient Cd [1].
+    /// Discharge coefficient Cd (1).
     pub discharge_coefficient: f64,
-    /// Fluid density ρ [kg/m³].
+    /// Fluid density ρ (kg/m³).
     pub density: f64,
-    /// Coefficient of restitution r at the seat [1].
+    /// Coefficient of restitution r at the seat (1).
     pub restitution: f64,
     /// Tolerance ε of the chatter bypass test, dimensionless as in model.md (with the
-    /// convention x_ref = x0/10 it keeps the thesis's meaning) [1].
+    /// convention x_ref = x0/10 it keeps the thesis's meaning) (1).
     pub bypass_tolerance: f64,
 }
 
@@ -135,9 +135,9 @@ pub struct PoppetValve {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct VolumeValve {
     pub valve: PoppetValve,
-    /// Effective bulk modulus E of fluid and walls [Pa].
+    /// Effective bulk modulus E of fluid and walls (Pa).
     pub bulk_modulus: f64,
-    /// Volume V upstream of the valve [m³].
+    /// Volume V upstream of the valve (m³).
     pub volume: f64,
 }
 
@@ -157,12 +157,12 @@ impl PoppetValve {
         bypass_tolerance: 1e-6,
     };
 
-    /// The area the pressure acts on, A = π·D²/4 [m²].
+    /// The area the pressure acts on, A = π·D²/4 (m²).
     pub fn area(&self) -> f64 {
         PI * self.seat_diameter * self.seat_diameter / 4.0
     }
 
-    /// The spring precompression when closed, x0 = p_set·A/k [m].
+    /// The spring precompression when closed, x0 = p_set·A/k (m).
     pub fn precompression(&self) -> f64 {
         self.set_pressure * self.area() / self.stiffness
     }
@@ -207,12 +207,12 @@ impl VolumeValve {
     }
 }
 
-/// Checks a pump flow [m³/s] (an input that changes during a run).
+/// Checks a pump flow (m³/s) (an input that changes during a run).
 pub fn validate_pump_flow(q: f64) -> Result<(), SiError> {
     PUMP_FLOW.check(q)
 }
 
-/// Checks a pressure input [Pa] (inlet, back pressure, wave variable): finite.
+/// Checks a pressure input (Pa) (inlet, back pressure, wave variable): finite.
 pub fn validate_pressure(name: &'static str, p: f64) -> Result<(), SiError> {
     if p.is_finite() {
         Ok(())
@@ -226,7 +226,7 @@ pub fn validate_pressure(name: &'static str, p: f64) -> Result<(), SiError> {
     }
 }
 
-/// Checks a characteristic impedance [Pa·s/m³]: finite and not negative.
+/// Checks a characteristic impedance (Pa·s/m³): finite and not negative.
 pub fn validate_impedance(z: f64) -> Result<(), SiError> {
     if z.is_finite() && z >= 0.0 {
         Ok(())

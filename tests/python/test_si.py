@@ -81,6 +81,19 @@ def test_si_cosimulation_is_the_thesis_run_scaled_back(version):
     compare(thesis, si, scale, 1e-9)
 
 
+def test_si_fmi3_cosimulation_with_event_mode_returns_at_the_same_events():
+    start, scale = mapped()
+    kw = dict(fmi_type="CoSimulation", stop_time=20.0 * scale["t"], output_interval=1e-3 * scale["t"],
+              start_values=start)
+    (plain, e0), (early, e1) = run(FMUS / "ReliefValveSI-fmi3.fmu", **kw), run(
+        FMUS / "ReliefValveSI-fmi3.fmu", use_event_mode=True, early_return_allowed=True, **kw)
+    assert len(e0) > 50 and [k for k, _ in e1] == [k for k, _ in e0]
+    assert max(abs(a - b) / a for (_, a), (_, b) in zip(e0, e1)) < 1e-12
+    # Every event instant adds rows (the left limit and the handled event) off the output grid.
+    assert len(early) > len(plain)
+    assert early["release_count"][-1] == plain["release_count"][-1]
+
+
 def test_si_model_exchange_is_the_thesis_run_scaled_back():
     # CVode is the integrator here, and its step decisions are not bit-invariant under the
     # scaling: with relative_tolerance 1e-10 the two runs' event times differ by up to 7.5e-9

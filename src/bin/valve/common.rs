@@ -230,31 +230,31 @@ pub fn finite(flag: &str, v: f64) -> CliResult<f64> {
 #[derive(Debug, Clone, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SiFile {
-    /// Moving mass [kg].
+    /// Moving mass (kg).
     pub mass: f64,
-    /// Spring stiffness [N/m].
+    /// Spring stiffness (N/m).
     pub stiffness: f64,
-    /// Viscous damping [N·s/m].
+    /// Viscous damping (N·s/m).
     pub damping: f64,
-    /// Set pressure [Pa].
+    /// Set pressure (Pa).
     pub set_pressure: f64,
-    /// Seat diameter [m].
+    /// Seat diameter (m).
     pub seat_diameter: f64,
-    /// Discharge coefficient [1].
+    /// Discharge coefficient (1).
     pub discharge_coefficient: f64,
-    /// Fluid density [kg/m³].
+    /// Fluid density (kg/m³).
     pub density: f64,
-    /// Effective bulk modulus [Pa].
+    /// Effective bulk modulus (Pa).
     pub bulk_modulus: f64,
-    /// Volume upstream of the valve [m³].
+    /// Volume upstream of the valve (m³).
     pub volume: f64,
-    /// Pump flow into the volume [m³/s].
+    /// Pump flow into the volume (m³/s).
     pub pump_flow: f64,
     #[serde(default = "default_restitution")]
     pub restitution: f64,
     #[serde(default = "default_bypass_tolerance")]
     pub bypass_tolerance: f64,
-    /// Initial lift [m], velocity [m/s] and pressure [Pa] (default: the release state).
+    /// Initial lift (m), velocity (m/s) and pressure (Pa) (default: the release state).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lift: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -21,25 +21,25 @@ pub struct ScaleArgs {
     pub from_dimensionless: bool,
     #[command(flatten)]
     pub point: ModelArgs,
-    /// Spring precompression x0 [m].
+    /// Spring precompression x0 (m).
     #[arg(long)]
     pub precompression: Option<f64>,
-    /// Moving mass m [kg].
+    /// Moving mass m (kg).
     #[arg(long)]
     pub mass: Option<f64>,
-    /// Spring stiffness k [N/m].
+    /// Spring stiffness k (N/m).
     #[arg(long)]
     pub stiffness: Option<f64>,
-    /// Seat diameter D [m].
+    /// Seat diameter D (m).
     #[arg(long)]
     pub seat_diameter: Option<f64>,
-    /// Discharge coefficient Cd [1].
+    /// Discharge coefficient Cd (1).
     #[arg(long)]
     pub discharge_coefficient: Option<f64>,
-    /// Fluid density ρ [kg/m³].
+    /// Fluid density ρ (kg/m³).
     #[arg(long)]
     pub density: Option<f64>,
-    /// Effective bulk modulus E [Pa].
+    /// Effective bulk modulus E (Pa).
     #[arg(long)]
     pub bulk_modulus: Option<f64>,
 }

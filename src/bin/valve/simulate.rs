@@ -30,7 +30,7 @@ pub struct SimulateArgs {
     #[arg(long, conflicts_with_all = ["q", "delta", "r", "kappa", "beta", "eps", "lift", "velocity", "pressure"])]
     pub params: Option<PathBuf>,
     /// CSV of samples: time,lift,velocity,pressure,valve_flow,mode (with --params, each header
-    /// carries its unit: time [s],lift [m],...).
+    /// carries its unit: time (s),lift (m),...).
     #[arg(long)]
     pub output: Option<PathBuf>,
     /// CSV of events: time,kind,lift,velocity,pressure (the state just before the event).
