@@ -1,6 +1,7 @@
 //! The 44 functions of `fmi2Functions.h`, as thin `extern "C"` adapters: each checks its
 //! pointers, runs inside `catch_unwind` (no panic crosses into the importer), and calls the
-//! generic [`Instance`](super::instance::Instance) through its state table. No model logic lives here.
+//! generic [`Instance`](super::instance::Instance) through its state table. No model logic
+//! lives here.
 
 // The entry points are `extern "C"` functions whose pointer arguments follow the contract of the
 // FMI standard; each is checked for null before use, which is all a C ABI can check.

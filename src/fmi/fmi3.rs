@@ -1,6 +1,7 @@
 //! The 75 functions of `fmi3Functions.h`, as thin `extern "C"` adapters over the same generic
-//! [`Instance`](super::instance::Instance) as FMI 2.0: each checks its pointers, runs inside `catch_unwind` and through the
-//! FMI 3.0 state table ([`Function3`](super::state_machine::Function3)). No model logic lives here.
+//! [`Instance`](super::instance::Instance) as FMI 2.0: each checks its pointers, runs inside
+//! `catch_unwind` and through the FMI 3.0 state table
+//! ([`Function3`](super::state_machine::Function3)). No model logic lives here.
 //!
 //! `fmi3Boolean` is C's `bool`; it is read as a byte (any non-zero value is true) so that an
 //! importer passing another byte cannot cause undefined behaviour. Functions for capabilities
