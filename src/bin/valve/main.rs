@@ -13,6 +13,7 @@ mod map;
 mod orbit;
 mod poincare;
 mod regimes;
+mod scale;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -54,6 +55,8 @@ enum Command {
     Homoclinic(homoclinic::HomoclinicArgs),
     /// Regime map over a grid of two parameters (chatter, periodic, chaotic, ...), in parallel.
     Regimes(regimes::RegimesArgs),
+    /// Reference scales and dimensionless groups of an SI valve, or the SI valve of a point.
+    Scale(scale::ScaleArgs),
 }
 
 /// Parses the arguments; a usage error is reported in one line with exit status 2.
@@ -95,6 +98,7 @@ fn main() {
         Command::Continue(args) => continue_::run(args),
         Command::Homoclinic(args) => homoclinic::run(args),
         Command::Regimes(args) => regimes::run(args),
+        Command::Scale(args) => scale::run(args),
     };
     if let Err(common::CliError(message)) = result {
         eprintln!("valve: error: {}", message.replace('\n', " "));
