@@ -75,6 +75,10 @@ fn a_stable_orbit_of_the_branch_is_the_forward_attractor() {
     // The multiplier is about −0.8 there, so 400 returns bring the simulation to 1e-30.
     let x = forward_attractor(last.value, 400);
     let gap = (x - Vector2::new(last.lift, last.velocity)).amax();
+    println!(
+        "q = {}: branch point vs attractor {gap:e}, multipliers {mu:?}",
+        last.value
+    );
     assert!(
         gap < 1e-9,
         "branch point differs from the attractor by {gap:e}"
@@ -120,6 +124,7 @@ fn the_simulation_leaves_an_unstable_orbit_at_the_rate_of_its_multiplier() {
     let kept: Vec<f64> = d.iter().skip(1).copied().filter(|&x| x < 1e-5).collect();
     assert!(kept.len() >= 5, "distances {d:?}");
     let rate = (kept[kept.len() - 1] / kept[0]).powf(1.0 / (kept.len() - 1) as f64);
+    println!("q = {}: growth {rate} per return, multiplier {mu}", p.value);
     assert!(
         (rate - mu.abs()).abs() < 0.02 * mu.abs(),
         "growth {rate} per return vs |μ| = {}; distances {d:?}",
@@ -176,6 +181,11 @@ fn the_period_doubling_brackets_the_brute_force_period_change_far_more_finely() 
         .position(|w| w[0] == Some(1) && w[1] != Some(1))
         .unwrap_or_else(|| panic!("no period change in {periods:?}"));
     let (lo, hi) = (values[change], values[change + 1]);
+    println!(
+        "PD at {} (bracket {width:e}); brute force: period 1 at {lo}, {:?} at {hi}",
+        pd.value,
+        periods[change + 1]
+    );
     assert!(
         lo < pd.value && pd.value < hi,
         "PD at {} outside the brute-force bracket [{lo}, {hi}] ({periods:?})",
@@ -193,13 +203,27 @@ fn branch_switching_at_the_period_doubling_finds_a_doubled_orbit() {
         .find(|p| p.kind == SpecialKind::PeriodDoubling && p.smooth)
         .unwrap();
     let settings = Settings::for_interval(0.0200, 0.0201030);
-    let (doubled, start, _) = doubled_start(&s, pd, 1e-5, &settings).unwrap();
+    let (doubled, start, away) = doubled_start(&s, pd, 1e-7, &settings).unwrap();
     assert_eq!(doubled.returns, 2);
     // A fixed point of P² that is not one of P.
     let once = s.at(doubled.value()).eval(&start.x).unwrap();
     assert!((once.point - start.x).amax() > 1e-8);
     assert!(start.residual < 1e-10);
-    assert!((doubled.value() - pd.value).abs() < 1e-4);
+    // Supercritical, as the brute-force diagram shows (period 2 just above the doubling): the
+    // doubled branch starts just above it.
+    assert!(doubled.value() > pd.value && doubled.value() - pd.value < 1e-7);
+    let b2 = continue_branch(&doubled, &start, &settings, Some(away)).unwrap();
+    assert_eq!(b2.stop, Stop::ReachedEnd, "{:?}", b2.stop);
+    assert!(b2.points.iter().all(|p| p.returns == 2));
+    // The next doubling of the cascade, period 2 → 4.
+    let next: Vec<_> = b2
+        .special
+        .iter()
+        .filter(|p| p.kind == SpecialKind::PeriodDoubling && p.smooth && p.located)
+        .collect();
+    assert_eq!(next.len(), 1, "{:?}", b2.special);
+    assert!(next[0].value > pd.value);
+    println!("PD 1 → 2 at {}, 2 → 4 at {}", pd.value, next[0].value);
 }
 
 #[test]
@@ -226,6 +250,10 @@ fn the_border_of_the_continuation_equals_valve_border() {
     )
     .unwrap();
     let gap = (border.value - reference.q_c).abs();
+    println!(
+        "border {} (bracket {:?}), valve border {} (bracket [{}, {}]): gap {gap:e}",
+        border.value, border.bracket, reference.q_c, reference.q_lo, reference.q_hi
+    );
     assert!(
         gap < 1e-9,
         "border {} vs valve border {}",

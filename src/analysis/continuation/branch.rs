@@ -794,7 +794,9 @@ pub fn doubled_start(
         evaluations: 0,
     };
     let mut last = None;
-    for s in [amplitude, -amplitude, 4.0 * amplitude, -4.0 * amplitude] {
+    // The smallest amplitude first: from too far the corrector may land on another period-2k
+    // orbit (measured at the first doubling: from 1e-5 it found one 1.1e-5 below in q).
+    for s in [1.0, -1.0, 10.0, -10.0, 100.0, -100.0].map(|f| f * amplitude) {
         match runner.correct(&(centre + d * s), &d) {
             Ok((u, map, iterations)) => {
                 // The period-k orbit is a fixed point of P^{2k} too: refuse it.

@@ -81,7 +81,7 @@ pub struct ContinueArgs {
     pub doublings: usize,
     /// Distance from the period-doubling point along the flip direction to start the doubled
     /// branch.
-    #[arg(long, default_value_t = 1e-5)]
+    #[arg(long, default_value_t = 1e-7)]
     pub switch_amplitude: f64,
     /// The branch file: one row per point and per special point (label column).
     #[arg(long)]
@@ -476,7 +476,9 @@ pub fn run(args: &ContinueArgs) -> CliResult {
         })
         .collect();
     if !failed.is_empty() {
+        // The outputs hold the branch up to its last good point; the status says it stopped.
         eprintln!("valve: continue: {}", failed.join("; "));
+        std::process::exit(1);
     }
     Ok(())
 }

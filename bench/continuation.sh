@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Benchmark of the continuation (issue 10): two families of a few hundred points each, with the
+# exact Jacobian at every point. Prints points, map evaluations, wall time and rates. A
+# benchmark, not a test: it asserts nothing about speed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release --quiet
+valve=target/release/valve
+run() {
+  local name=$1; shift
+  "$valve" continue --doublings 0 "$@" | python3 -c "
+import json, sys
+d = json.load(sys.stdin)
+b = d['branches'][0]
+t = d['wall_time_s']
+print(f\"$name: {b['points']} points, {b['evaluations']} map evaluations, {t:.2f} s, \"
+      f\"{b['points'] / t:.0f} points/s, {1e3 * t / b['evaluations']:.2f} ms/evaluation, stop {b['stop']['status']}\")
+"
+}
+# Complete chatter below the border (superstable orbits, about 90 impacts at the end).
+run "complete chatter, q 0.014 -> 0.020" --from 0.014 --to 0.020 --step 1e-4 --step-max 1e-4
+# Incomplete chatter above the border (42 impacts per return), through the first period doubling.
+run "incomplete chatter, q 0.0201 -> 0.020103" --from 0.0201 --to 0.020103 --step 3e-8 --step-max 3e-8
