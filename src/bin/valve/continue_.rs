@@ -106,9 +106,7 @@ pub struct ContinueArgs {
     /// Values of the second parameter (evenly spaced, ends included).
     #[arg(long, default_value_t = 11)]
     pub n: usize,
-    /// With --two-param period-doubling: the q window around the previous q_PD searched next.
-    #[arg(long, default_value_t = 2e-5)]
-    pub window: f64,
+
     #[command(flatten)]
     pub model: ModelArgs,
     #[command(flatten)]
@@ -326,7 +324,6 @@ fn run_two_param(args: &ContinueArgs, curve: CurveArg) -> CliResult {
     finite("second-to", b)?;
     finite("from", args.from)?;
     finite("to", args.to)?;
-    finite("window", args.window)?;
     if args.n == 0 {
         return Err(CliError("--n must be at least 1".into()));
     }
@@ -357,7 +354,7 @@ fn run_two_param(args: &ContinueArgs, curve: CurveArg) -> CliResult {
         ),
         CurveArg::PeriodDoubling => (
             "q_pd",
-            period_doubling_curve(&setup, second, &values, args.from, args.to, args.window),
+            period_doubling_curve(&setup, second, &values, args.from, args.to, args.newton_tol),
         ),
     };
     let wall = started.elapsed().as_secs_f64();
