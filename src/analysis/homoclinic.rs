@@ -286,51 +286,73 @@ impl Unstable {
         }
     }
 
-    /// The point of the returning curve nearest to `s` (golden section on the angle around
-    /// the nearest sample): `(angle, distance)`, and the signed distance of `s` from the curve
-    /// across it on the sphere (its sign says on which side of the curve `s` lies).
+    /// The point of the returning curve nearest to `s`: `(angle, distance)`, and the signed
+    /// distance of `s` across the curve on the sphere (its sign says on which side `s` lies).
+    /// The curve is the polyline through the samples, refined by halving the angle where a
+    /// chord passes within twice its length of `s` (the manifold is stretched strongly:
+    /// neighbouring samples return far apart, and a chord alone may pass `s` where the curve
+    /// does not), down to chords of `RESOLVED·ρ`; only unrefined chords count.
     fn closest(
         &self,
         samples: &[(f64, Option<[f64; 3]>)],
         s: &State<3>,
     ) -> Result<((f64, f64), f64), AnalysisError> {
-        let dist = |y: &Option<State<3>>| y.map_or(f64::INFINITY, |y| (y - s).norm());
-        let best = samples
-            .iter()
-            .map(|(t, y)| (*t, dist(&y.map(State::<3>::from))))
-            .min_by(|x, y| x.1.total_cmp(&y.1));
-        let Some((t0, d0)) = best.filter(|b| b.1.is_finite()) else {
-            return Ok(((f64::NAN, f64::INFINITY), f64::NAN));
-        };
-        let h = std::f64::consts::TAU / samples.len() as f64;
-        let (mut lo, mut hi) = (t0 - h, t0 + h);
-        let g = 0.5 * (5f64.sqrt() - 1.0);
-        let mut best = (t0, d0);
-        for _ in 0..40 {
-            let (m1, m2) = (hi - g * (hi - lo), lo + g * (hi - lo));
-            let (d1, d2) = (dist(&self.returning(m1)?), dist(&self.returning(m2)?));
-            for (t, d) in [(m1, d1), (m2, d2)] {
-                if d < best.1 {
-                    best = (t, d);
-                }
-            }
-            if d1 < d2 {
-                hi = m2;
+        const RESOLVED: f64 = 1e-6;
+        const MAX_DEPTH: u32 = 24;
+        const MAX_EVALUATIONS: usize = 4000;
+        let normal = (s - self.model.centre).normalize();
+        let n = samples.len();
+        let mut stack = Vec::new();
+        for k in 0..n {
+            let (ta, ya) = samples[k];
+            let (tb, yb) = samples[(k + 1) % n];
+            let tb = if k + 1 == n {
+                tb + std::f64::consts::TAU
             } else {
-                lo = m1;
+                tb
+            };
+            if let (Some(a), Some(b)) = (ya, yb) {
+                stack.push(((ta, State::<3>::from(a)), (tb, State::<3>::from(b)), 0u32));
             }
         }
-        let step = 1e-7;
-        let (Some(z), Some(zp), Some(zm)) = (
-            self.returning(best.0)?,
-            self.returning(best.0 + step)?,
-            self.returning(best.0 - step)?,
-        ) else {
-            return Ok((best, f64::NAN));
-        };
-        let tangent = (zp - zm).normalize();
-        let normal = (s - self.model.centre).normalize();
-        Ok((best, (z - s).cross(&tangent).dot(&normal)))
+        let mut best: Option<(f64, f64, f64)> = None;
+        let mut evaluations = 0;
+        while let Some((a, b, depth)) = stack.pop() {
+            let chord = b.1 - a.1;
+            let len = chord.norm();
+            let tau = if len > 0.0 {
+                ((s - a.1).dot(&chord) / (len * len)).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let p = a.1 + chord * tau;
+            let d = (s - p).norm();
+            let refine = d <= 2.0 * len
+                && len > RESOLVED * self.setup.radius
+                && depth < MAX_DEPTH
+                && evaluations < MAX_EVALUATIONS;
+            if refine {
+                let mid = 0.5 * (a.0 + b.0);
+                evaluations += 1;
+                if let Some(z) = self.returning(mid)? {
+                    stack.push((a, (mid, z), depth + 1));
+                    stack.push(((mid, z), b, depth + 1));
+                    continue;
+                }
+            }
+            if best.is_none_or(|(_, bd, _)| d < bd) {
+                let signed = if len > 0.0 {
+                    (p - s).cross(&(chord / len)).dot(&normal)
+                } else {
+                    f64::NAN
+                };
+                best = Some((a.0 + tau * (b.0 - a.0), d, signed));
+            }
+        }
+        Ok(match best {
+            Some((t, d, signed)) => ((t.rem_euclid(std::f64::consts::TAU), d), signed),
+            None => ((f64::NAN, f64::INFINITY), f64::NAN),
+        })
     }
 }
 
@@ -366,7 +388,59 @@ pub struct Scan {
     /// with the nearest angle moving less than two samples and both distances below 10 % of
     /// the radius: a crossing of the stable point by one piece of the returning curve.
     pub candidates: Vec<(usize, f64, f64)>,
+    /// Each candidate bisected in q: a homoclinic point if the distance shrinks with the
+    /// bracket, two strands of the curve on either side of the stable point if it does not.
+    pub located: Vec<Located>,
 }
+
+/// A candidate bisected in q.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Located {
+    /// 0 for `s+`, 1 for `s−`.
+    pub stable_point: usize,
+    pub bracket: [f64; 2],
+    /// The distances at the ends of the first and of the final bracket.
+    pub first_distance: f64,
+    pub final_distance: f64,
+    /// The final distance is below 1e-3 of the first: the returning curve passes through the
+    /// stable point inside the bracket.
+    pub homoclinic: bool,
+}
+
+/// Bisects the candidate `[qa, qb]` on the sign of the signed distance of stable point `k`.
+fn bisect_candidate(
+    base: &ValveParams,
+    setup: &SphereSetup,
+    k: usize,
+    a: &SphereCut,
+    b: &SphereCut,
+) -> Result<Located, AnalysisError> {
+    let first = a.nearest[k].1.max(b.nearest[k].1);
+    let (mut qa, mut qb) = (a.q, b.q);
+    let mut sa = a.signed_distance[k];
+    let mut last = first;
+    for _ in 0..BISECTIONS {
+        let q = 0.5 * (qa + qb);
+        let cut = sphere_cut(&ValveParams { q, ..*base }, setup)?;
+        let sq = cut.signed_distance[k];
+        last = cut.nearest[k].1;
+        if sq * sa > 0.0 {
+            (qa, sa) = (q, sq);
+        } else {
+            qb = q;
+        }
+    }
+    Ok(Located {
+        stable_point: k,
+        bracket: [qa, qb],
+        first_distance: first,
+        final_distance: last,
+        homoclinic: last < 1e-3 * first,
+    })
+}
+
+/// Bisections of a homoclinic candidate (a bracket 2^-16 of the scan's spacing).
+const BISECTIONS: usize = 16;
 
 /// Scans `values` of q from `base`.
 pub fn scan(
@@ -391,5 +465,17 @@ pub fn scan(
             }
         }
     }
-    Ok(Scan { cuts, candidates })
+    let mut located = Vec::with_capacity(candidates.len());
+    for &(k, qa, qb) in &candidates {
+        let a = cuts.iter().find(|c| c.q == qa);
+        let b = cuts.iter().find(|c| c.q == qb);
+        if let (Some(a), Some(b)) = (a, b) {
+            located.push(bisect_candidate(base, setup, k, a, b)?);
+        }
+    }
+    Ok(Scan {
+        cuts,
+        candidates,
+        located,
+    })
 }

@@ -114,7 +114,8 @@ pub fn run(args: &HomoclinicArgs) -> CliResult {
             "points": args.points,
             "scan": rows,
             "candidates": candidates,
-            "found": !candidates.is_empty(),
+            "located": result.located,
+            "found": result.located.iter().any(|l| l.homoclinic),
         })
     );
     Ok(())
