@@ -81,7 +81,7 @@ pub struct ContinueArgs {
     pub doublings: usize,
     /// Distance from the period-doubling point along the flip direction to start the doubled
     /// branch.
-    #[arg(long, default_value_t = 1e-5)]
+    #[arg(long, default_value_t = 1e-7)]
     pub switch_amplitude: f64,
     /// The branch file: one row per point and per special point (label column).
     #[arg(long)]
@@ -106,9 +106,7 @@ pub struct ContinueArgs {
     /// Values of the second parameter (evenly spaced, ends included).
     #[arg(long, default_value_t = 11)]
     pub n: usize,
-    /// With --two-param period-doubling: the q window around the previous q_PD searched next.
-    #[arg(long, default_value_t = 2e-5)]
-    pub window: f64,
+
     #[command(flatten)]
     pub model: ModelArgs,
     #[command(flatten)]
@@ -317,7 +315,6 @@ fn run_two_param(args: &ContinueArgs, curve: CurveArg) -> CliResult {
     finite("second-to", b)?;
     finite("from", args.from)?;
     finite("to", args.to)?;
-    finite("window", args.window)?;
     if args.n == 0 {
         return Err(CliError("--n must be at least 1".into()));
     }
@@ -348,7 +345,7 @@ fn run_two_param(args: &ContinueArgs, curve: CurveArg) -> CliResult {
         ),
         CurveArg::PeriodDoubling => (
             "q_pd",
-            period_doubling_curve(&setup, second, &values, args.from, args.to, args.window),
+            period_doubling_curve(&setup, second, &values, args.from, args.to, args.newton_tol),
         ),
     };
     let wall = started.elapsed().as_secs_f64();
@@ -467,7 +464,9 @@ pub fn run(args: &ContinueArgs) -> CliResult {
         })
         .collect();
     if !failed.is_empty() {
+        // The outputs hold the branch up to its last good point; the status says it stopped.
         eprintln!("valve: continue: {}", failed.join("; "));
+        std::process::exit(1);
     }
     Ok(())
 }
