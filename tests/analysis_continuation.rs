@@ -16,6 +16,7 @@ use relief_valve::analysis::poincare::{
 };
 use relief_valve::model::{ReliefValve, State, ValveParams};
 use relief_valve::sim::{SimOptions, Simulator};
+use relief_valve::solver::Tolerances;
 
 const SECTION: f64 = 9.7;
 
@@ -35,7 +36,11 @@ fn setup(q: f64) -> MapSetup {
 
 /// The branch from the attractor at `from` towards `to`.
 fn branch(from: f64, to: f64) -> (MapSetup, Branch) {
-    let s = setup(from);
+    branch_of(setup(from), from, to)
+}
+
+/// The branch of a set-up from the attractor at `from` towards `to`.
+fn branch_of(s: MapSetup, from: f64, to: f64) -> (MapSetup, Branch) {
     let (x0, period) = attractor(&s, 300, 16, 1e-7, 8).unwrap();
     assert_eq!(period, 1);
     let start = fixed_point(&s, x0, &NewtonOptions::default()).unwrap();
@@ -87,7 +92,20 @@ fn a_stable_orbit_of_the_branch_is_the_forward_attractor() {
 
 #[test]
 fn the_simulation_leaves_an_unstable_orbit_at_the_rate_of_its_multiplier() {
-    let (s, b) = branch(0.0201, 0.0201030);
+    // The orbit's own impacts are as slow as 4e-7, and at the default rtol 1e-10 the map is
+    // noisy at about 1e-10, the size of the offsets followed here (larger offsets reach the
+    // grazing nonlinearity within a few returns): the branch and the run use rtol 1e-12.
+    let tight = MapSetup {
+        sim: SimOptions {
+            tolerances: Tolerances {
+                rtol: 1e-12,
+                atol: 1e-14,
+            },
+            ..SimOptions::default()
+        },
+        ..setup(0.0201)
+    };
+    let (s, b) = branch_of(tight, 0.0201, 0.0201030);
     let p = b.points.iter().rev().find(|p| !p.stable).unwrap();
     let mu = largest_multiplier(&p.jac_x);
     assert!(mu < -1.5, "multiplier {mu}");
