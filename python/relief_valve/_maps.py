@@ -152,10 +152,11 @@ class RegimeMap:
         import pyarrow.parquet as pq
 
         t = self.to_table()
-        columns = {name: t[name] for name in t.dtype.names or ()}
-        columns["kind"] = columns["kind"].astype(str)
-        columns["error"] = [e for e in columns["error"]]
-        pq.write_table(pa.table({k: pa.array(list(v) if k == "error" else v) for k, v in columns.items()}), path)
+        columns = {
+            name: pa.array(t[name].tolist() if t[name].dtype == object else t[name])
+            for name in t.dtype.names or ()
+        }
+        pq.write_table(pa.table(columns), path)
 
     def to_svg(
         self, path: Optional[str] = None, curve: Optional[Sequence[Tuple[float, float]]] = None, label: str = ""
@@ -241,7 +242,7 @@ def _dask_parts(spec: Dict[str, Any], client: Any, total: int, progress: Optiona
 
     token = tokenize(spec)
     futures = [
-        client.submit(regime_chunk, spec, a, b, key=f"relief-valve-regimes-{token}-{a}", retries=3)
+        client.submit(regime_chunk, spec, a, b, key=f"relief-valve-regimes-{token}-{a}")
         for a, b in chunks
     ]
     sizes = {f.key: b - a for f, (a, b) in zip(futures, chunks)}

@@ -370,14 +370,25 @@ pub fn render_category_map(map: &CategoryMap, width: u32, height: u32) -> Result
         }
         for (i, (label, c, filled)) in labels.iter().enumerate() {
             let y = 60 + 26 * i as i32;
-            let swatch = if *filled {
-                c.filled()
+            if *filled {
+                legend_area
+                    .draw(&Rectangle::new([(8, y), (26, y + 16)], c.filled()))
+                    .map_err(err)?;
             } else {
-                c.stroke_width(2)
-            };
-            legend_area
-                .draw(&Rectangle::new([(8, y), (26, y + 16)], swatch))
-                .map_err(err)?;
+                // A curve: a line through a marker, as drawn on the map.
+                legend_area
+                    .draw(&PathElement::new(
+                        vec![(4, y + 8), (30, y + 8)],
+                        c.stroke_width(2),
+                    ))
+                    .map_err(err)?;
+                legend_area
+                    .draw(&Circle::new((17, y + 8), 4, WHITE.filled()))
+                    .map_err(err)?;
+                legend_area
+                    .draw(&Circle::new((17, y + 8), 4, c.stroke_width(2)))
+                    .map_err(err)?;
+            }
             legend_area
                 .draw(&Text::new(
                     label.as_str(),

@@ -147,9 +147,12 @@ def test_local_map_equals_the_command_s_csv(tmp_path):
     out = tmp_path / "m.csv"
     valve("regimes", "--x-from", 0.012, "--x-to", 0.026, "--nx", 4, "--y-from", 9.5, "--y-to", 10.5,
           "--ny", 3, "--transient", 60, "--samples", 16, "--max-period", 8, "--output", out)
+    seen = []
     m = rv.regime_map(("q", 0.012, 0.026, 4), ("delta", 9.5, 10.5, 3),
-                      options=rv.RegimeOptions(transient=60, samples=16, max_period=8))
+                      options=rv.RegimeOptions(transient=60, samples=16, max_period=8),
+                      progress=lambda done, total: seen.append((done, total)))
     assert m.to_csv() == out.read_text()
+    assert sorted(seen)[-1] == (12, 12) and len(seen) == 12
     assert m.code.shape == (3, 4) and m.code.dtype == np.uint8
     assert set(m.counts()) <= {k[1] for k in rv.REGIME_KINDS}
 
