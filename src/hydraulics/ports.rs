@@ -21,10 +21,14 @@ use crate::sim::HybridModel;
 
 /// `p` of the TLM port (§3.3): the positive root `s = (−b + √(b² + 4c))/2` squared, computed
 /// as `s = 2c/(b + √(b² + 4c))` (the same number, without cancellation when `b² ≫ c`); `p = 0`
-/// when `c ≤ 0` (the valve cannot pull fluid out of the line).
+/// when `c ≤ 0` (the valve cannot pull fluid out of the line). With no flow term (`b = 0`: the
+/// seat closed, or no impedance) it is `c` exactly, as §3.3 says, not `c` rounded through the root.
 pub fn tlm_pressure(c: f64, b: f64) -> f64 {
     if c <= 0.0 {
         return 0.0;
+    }
+    if b == 0.0 {
+        return c;
     }
     let s = 2.0 * c / (b + (b * b + 4.0 * c).sqrt());
     s * s
