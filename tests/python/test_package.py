@@ -125,9 +125,11 @@ def test_a_failed_run_raises_runtime_error_with_the_command_s_message():
 
 
 def test_long_calls_release_the_gil():
-    # While the native call runs in a thread, the main thread keeps running Python.
+    # While the native call runs in a thread, the main thread keeps running Python (with the
+    # GIL held it would tick about once). The run is long enough (about 0.1 s with the Taylor
+    # method on a loaded 2-core machine) that a released GIL gives far more than 20 ticks.
     ticks = 0
-    worker = threading.Thread(target=lambda: rv.simulate(rv.Params(q=0.022), t_end=400, dt=None))
+    worker = threading.Thread(target=lambda: rv.simulate(rv.Params(q=0.022), t_end=10000, dt=None))
     worker.start()
     while worker.is_alive():
         ticks += 1
