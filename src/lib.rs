@@ -25,6 +25,7 @@
 
 pub mod analysis;
 pub mod fmi;
+pub mod hydraulics;
 pub mod model;
 pub mod sim;
 pub mod solver;
