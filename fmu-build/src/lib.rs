@@ -2,3 +2,4 @@
 
 pub mod documentation;
 pub mod reference;
+pub mod ssp;
