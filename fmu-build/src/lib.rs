@@ -3,3 +3,4 @@
 pub mod documentation;
 pub mod reference;
 pub mod ssp;
+pub mod systems;

@@ -13,7 +13,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-use fmu_build::{documentation, reference};
+use fmu_build::{documentation, reference, systems};
 use relief_valve::components::ADAPTERS;
 use relief_valve::fmi::model_interface::Version;
 use relief_valve::fmi::registry::Adapter;
@@ -157,6 +157,7 @@ fn run() -> Result<Vec<PathBuf>, String> {
             written.push(fmu);
         }
     }
+    written.extend(systems::write_all(&out_dir)?);
     Ok(written)
 }
 

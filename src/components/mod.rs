@@ -19,12 +19,22 @@
 //!    adapter's table and units are consistent, the checked-in files are current) and
 //!    `fmi_fuzz` (every adapter survives random calls) cover it from then on.
 
+pub mod pumped_volume;
 pub mod relief_valve;
+pub mod si_units;
+pub mod tank;
+pub mod tlm_line;
 
 use crate::fmi::registry::{Adapter, adapter};
 
 /// The registry: every FMU of the shared library.
-pub const ADAPTERS: &[Adapter] = &[adapter::<relief_valve::ValveFmu>()];
+pub const ADAPTERS: &[Adapter] = &[
+    adapter::<relief_valve::ValveFmu>(),
+    adapter::<tlm_line::LineFmu>(),
+    adapter::<tank::TankFmu>(),
+    adapter::<pumped_volume::PumpedVolumeFmu>(),
+    adapter::<pumped_volume::PumpedVolumeTlmFmu>(),
+];
 
 /// The adapter of a model identifier.
 pub fn by_identifier(identifier: &str) -> Option<&'static Adapter> {

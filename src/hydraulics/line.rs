@@ -59,17 +59,17 @@ impl LineParams {
     }
 
     /// The flow area Ap = π·d²/4 (m²).
-    pub fn area(&self) -> f64 {
+    pub const fn area(&self) -> f64 {
         std::f64::consts::PI * self.diameter * self.diameter / 4.0
     }
 
     /// The delay T = L/a (s).
-    pub fn delay(&self) -> f64 {
+    pub const fn delay(&self) -> f64 {
         self.length / self.wave_speed
     }
 
     /// The characteristic impedance Zc = ρ·a/Ap (Pa·s/m³).
-    pub fn impedance(&self) -> f64 {
+    pub const fn impedance(&self) -> f64 {
         self.density * self.wave_speed / self.area()
     }
 }

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::line::{EndError, Port, TlmEnd, finite};
 use crate::model::DomainError;
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Tank {
     /// The tank pressure p_t (Pa, gauge); an input that may change between steps.
     pressure: f64,

@@ -1,0 +1,137 @@
+//! The hydraulic circuits as SSP system files, built from the FMUs of the registry: each
+//! connector's kind and unit are read from the adapter's variable table (the one source of
+//! truth), so a system names only which variables it connects and the values it sets.
+
+use std::path::{Path, PathBuf};
+
+use relief_valve::components::by_identifier;
+use relief_valve::fmi::variables::Causality;
+use relief_valve::hydraulics::line::LineParams;
+
+use crate::ssp::{Component, Connection, Connector, Kind, System};
+
+/// A component of a system: an FMU of the registry by model identifier, the connectors it
+/// exposes and the values it is given.
+pub struct Part<'a> {
+    pub name: &'a str,
+    pub model: &'a str,
+    pub connectors: &'a [&'a str],
+    pub parameters: Vec<(&'a str, f64)>,
+}
+
+/// The SSP component of a part, with kinds and units from the FMU's table.
+pub fn component(part: &Part, fmu_dir: &Path) -> Result<Component, String> {
+    let adapter = by_identifier(part.model)
+        .ok_or_else(|| format!("{}: no FMU {} in the registry", part.name, part.model))?;
+    let rows = (adapter.rows)();
+    let find = |name: &str| {
+        rows.iter()
+            .find(|r| r.name == name)
+            .ok_or_else(|| format!("{}: {} has no variable {name}", part.name, part.model))
+    };
+    let mut connectors = Vec::new();
+    for name in part.connectors {
+        let row = find(name)?;
+        let kind = match row.causality {
+            Causality::Input => Kind::Input,
+            Causality::Output => Kind::Output,
+            Causality::Parameter => Kind::Parameter,
+            other => {
+                return Err(format!(
+                    "{}.{name}: a {} cannot be a connector",
+                    part.name,
+                    other.name()
+                ));
+            }
+        };
+        connectors.push(Connector {
+            name: (*name).into(),
+            kind,
+            unit: row.unit.map(str::to_string),
+        });
+    }
+    let mut parameters = Vec::new();
+    for (name, value) in &part.parameters {
+        let row = find(name)?;
+        if !matches!(row.causality, Causality::Parameter | Causality::Input) {
+            return Err(format!("{}.{name} is not a parameter or input", part.name));
+        }
+        parameters.push(((*name).to_string(), *value));
+    }
+    Ok(Component {
+        name: part.name.into(),
+        fmu: fmu_dir.join(format!("{}.fmu", part.model)),
+        connectors,
+        parameters,
+    })
+}
+
+/// The connections between a line's ports and the TLM ends at them.
+fn line_links(line: &str, ends: [&str; 2]) -> Vec<Connection> {
+    let mut links = Vec::new();
+    for (i, end) in ends.iter().enumerate() {
+        let (p, q, c) = [("p1", "q1", "c1"), ("p2", "q2", "c2")][i];
+        links.push(Connection::new((end, "p"), (line, p)));
+        links.push(Connection::new((end, "q"), (line, q)));
+        links.push(Connection::new((line, c), (end, "c")));
+        links.push(Connection::new((line, "zc"), (end, "zc")));
+    }
+    links
+}
+
+/// pump → volume → line → tank: the line between two TLM ends without a valve.
+pub fn volume_line_tank(fmu_dir: &Path) -> Result<System, String> {
+    const TANK: f64 = 2e5;
+    let line = LineParams::DEFAULT;
+    let parts = [
+        Part {
+            name: "volume",
+            model: "PumpedVolumeTlm",
+            connectors: &["c", "zc", "p", "q", "pressure"],
+            parameters: vec![("initial_pressure", TANK), ("pump_flow", 3e-4)],
+        },
+        Part {
+            name: "line",
+            model: "TlmLine",
+            connectors: &["p1", "q1", "p2", "q2", "c1", "c2", "zc", "stored_volume"],
+            parameters: vec![("length", line.length), ("initial_pressure", TANK)],
+        },
+        Part {
+            name: "tank",
+            model: "Tank",
+            connectors: &["c", "zc", "p", "q"],
+            parameters: vec![("p_tank", TANK)],
+        },
+    ];
+    Ok(System {
+        name: "VolumeLineTank".into(),
+        description: "pump-fed volume, lossless line, tank: the line's own oscillation".into(),
+        components: parts
+            .iter()
+            .map(|p| component(p, fmu_dir))
+            .collect::<Result<_, _>>()?,
+        connections: line_links("line", ["volume", "tank"]),
+        start: 0.0,
+        stop: 1.0,
+        step: line.delay() / 8.0,
+    })
+}
+
+/// Every system, as (file name, system).
+pub fn all(fmu_dir: &Path) -> Result<Vec<(String, System)>, String> {
+    Ok(vec![(
+        "VolumeLineTank.ssp".into(),
+        volume_line_tank(fmu_dir)?,
+    )])
+}
+
+/// Writes every system next to the FMUs; returns their paths.
+pub fn write_all(fmu_dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let mut written = Vec::new();
+    for (file, system) in all(fmu_dir)? {
+        let path = fmu_dir.join(file);
+        system.write(&path)?;
+        written.push(path);
+    }
+    Ok(written)
+}

@@ -1,0 +1,59 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="Tank" instantiationToken="{dc2ae559-b709-b963-4681-d31ca5f49f6c}" description="Constant-pressure tank at the end of a TLM line: q = (p_tank - c)/Zc" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+  <CoSimulation modelIdentifier="Tank" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false" mightReturnEarlyFromDoStep="false"/>
+  <UnitDefinitions>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="bar" factor="1e-5" offset="0"/>
+    </Unit>
+    <Unit name="m3/s">
+      <BaseUnit m="3" s="-1"/>
+      <DisplayUnit name="l/min" factor="6e4" offset="0"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+      <DisplayUnit name="l" factor="1e3" offset="0"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1e3" offset="0"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="Pa.s/m3">
+      <BaseUnit kg="1" m="-4" s="-1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Impacts, bypasses, releases and the steps that contain them"/>
+    <Category name="logStatusWarning" description="Calls that return a warning"/>
+    <Category name="logStatusError" description="Calls that return an error (on unless switched off)"/>
+    <Category name="logStatusFatal" description="Calls that return a fatal error (on unless switched off)"/>
+    <Category name="logAll" description="Every call into the FMU"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="0.5" tolerance="1e-10" stepSize="5e-4"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" description="simulation time" causality="independent" variability="continuous"/>
+    <Float64 name="p_tank" valueReference="1" description="tank pressure (gauge)" causality="input" variability="continuous" unit="Pa" start="5e5"/>
+    <Float64 name="c" valueReference="2" description="wave variable of the line at this end" causality="input" variability="continuous" unit="Pa" start="5e5"/>
+    <Float64 name="zc" valueReference="3" description="characteristic impedance of the line (&gt; 0)" causality="input" variability="continuous" unit="Pa.s/m3" start="3978873577.297383"/>
+    <Float64 name="p" valueReference="4" description="port pressure (the tank pressure)" causality="output" variability="continuous" initial="calculated" unit="Pa"/>
+    <Float64 name="q" valueReference="5" description="mean flow into the line over the last step, (p_tank - c)/zc" causality="output" variability="continuous" initial="calculated" unit="m3/s"/>
+    <Float64 name="delivered" valueReference="6" description="volume delivered into the line so far" causality="output" variability="continuous" initial="calculated" unit="m3"/>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="4" dependencies="1"/>
+    <Output valueReference="5" dependencies="1 2 3"/>
+    <Output valueReference="6" dependencies=""/>
+    <InitialUnknown valueReference="4"/>
+    <InitialUnknown valueReference="5"/>
+    <InitialUnknown valueReference="6"/>
+  </ModelStructure>
+</fmiModelDescription>

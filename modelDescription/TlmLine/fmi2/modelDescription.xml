@@ -1,0 +1,108 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="TlmLine" guid="{dcff3610-3bbc-3ad2-e292-ec927214dac5}" description="Lossless hydraulic transmission line (TLM): delay L/a, impedance rho*a/area; ends solve p = c + Zc*q" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="TlmLine" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true"/>
+  <UnitDefinitions>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="bar" factor="1e-5" offset="0"/>
+    </Unit>
+    <Unit name="m3/s">
+      <BaseUnit m="3" s="-1"/>
+      <DisplayUnit name="l/min" factor="6e4" offset="0"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+      <DisplayUnit name="l" factor="1e3" offset="0"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1e3" offset="0"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="Pa.s/m3">
+      <BaseUnit kg="1" m="-4" s="-1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Impacts, bypasses, releases and the steps that contain them"/>
+    <Category name="logStatusWarning" description="Calls that return a warning"/>
+    <Category name="logStatusError" description="Calls that return an error (on unless switched off)"/>
+    <Category name="logStatusFatal" description="Calls that return a fatal error (on unless switched off)"/>
+    <Category name="logAll" description="Every call into the FMU"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="0.5" tolerance="1e-10" stepSize="5e-4"/>
+  <ModelVariables>
+    <ScalarVariable name="time" valueReference="0" description="simulation time" causality="independent" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="length" valueReference="1" description="pipe length L (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="diameter" valueReference="2" description="inner diameter (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.02"/>
+    </ScalarVariable>
+    <ScalarVariable name="wave_speed" valueReference="3" description="speed of sound in the filled pipe a (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="1250"/>
+    </ScalarVariable>
+    <ScalarVariable name="density" valueReference="4" description="fluid density (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" start="1e3"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_pressure" valueReference="5" description="pressure of the line at rest at the start" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_flow" valueReference="6" description="uniform flow from port 1 to port 2 at the start" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="p1" valueReference="7" description="mean pressure at port 1 over the last step" causality="input" variability="continuous">
+      <Real unit="Pa" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="q1" valueReference="8" description="mean flow into the line at port 1 over the last step" causality="input" variability="continuous">
+      <Real unit="m3/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="p2" valueReference="9" description="mean pressure at port 2 over the last step" causality="input" variability="continuous">
+      <Real unit="Pa" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="q2" valueReference="10" description="mean flow into the line at port 2 over the last step" causality="input" variability="continuous">
+      <Real unit="m3/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="c1" valueReference="11" description="wave variable at port 1 for the coming step: p1 = c1 + Zc*q1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="c2" valueReference="12" description="wave variable at port 2 for the coming step: p2 = c2 + Zc*q2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="zc" valueReference="13" description="characteristic impedance rho*a/area" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa.s/m3"/>
+    </ScalarVariable>
+    <ScalarVariable name="delay" valueReference="14" description="delay T = L/a" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="stored_volume" valueReference="15" description="fluid stored by compression, as of the last step whose port means the line has received" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m3"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

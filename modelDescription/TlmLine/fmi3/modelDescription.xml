@@ -1,0 +1,72 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="TlmLine" instantiationToken="{b5f3e939-7bbb-eb0b-4838-33d9d09b6cec}" description="Lossless hydraulic transmission line (TLM): delay L/a, impedance rho*a/area; ends solve p = c + Zc*q" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+  <CoSimulation modelIdentifier="TlmLine" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false" mightReturnEarlyFromDoStep="false"/>
+  <UnitDefinitions>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="bar" factor="1e-5" offset="0"/>
+    </Unit>
+    <Unit name="m3/s">
+      <BaseUnit m="3" s="-1"/>
+      <DisplayUnit name="l/min" factor="6e4" offset="0"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+      <DisplayUnit name="l" factor="1e3" offset="0"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1e3" offset="0"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="Pa.s/m3">
+      <BaseUnit kg="1" m="-4" s="-1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Impacts, bypasses, releases and the steps that contain them"/>
+    <Category name="logStatusWarning" description="Calls that return a warning"/>
+    <Category name="logStatusError" description="Calls that return an error (on unless switched off)"/>
+    <Category name="logStatusFatal" description="Calls that return a fatal error (on unless switched off)"/>
+    <Category name="logAll" description="Every call into the FMU"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="0.5" tolerance="1e-10" stepSize="5e-4"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" description="simulation time" causality="independent" variability="continuous"/>
+    <Float64 name="length" valueReference="1" description="pipe length L (&gt; 0)" causality="parameter" variability="fixed" initial="exact" unit="m" start="5"/>
+    <Float64 name="diameter" valueReference="2" description="inner diameter (&gt; 0)" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.02"/>
+    <Float64 name="wave_speed" valueReference="3" description="speed of sound in the filled pipe a (&gt; 0)" causality="parameter" variability="fixed" initial="exact" unit="m/s" start="1250"/>
+    <Float64 name="density" valueReference="4" description="fluid density (&gt; 0)" causality="parameter" variability="fixed" initial="exact" unit="kg/m3" start="1e3"/>
+    <Float64 name="initial_pressure" valueReference="5" description="pressure of the line at rest at the start" causality="parameter" variability="fixed" initial="exact" unit="Pa" start="0"/>
+    <Float64 name="initial_flow" valueReference="6" description="uniform flow from port 1 to port 2 at the start" causality="parameter" variability="fixed" initial="exact" unit="m3/s" start="0"/>
+    <Float64 name="p1" valueReference="7" description="mean pressure at port 1 over the last step" causality="input" variability="continuous" unit="Pa" start="0"/>
+    <Float64 name="q1" valueReference="8" description="mean flow into the line at port 1 over the last step" causality="input" variability="continuous" unit="m3/s" start="0"/>
+    <Float64 name="p2" valueReference="9" description="mean pressure at port 2 over the last step" causality="input" variability="continuous" unit="Pa" start="0"/>
+    <Float64 name="q2" valueReference="10" description="mean flow into the line at port 2 over the last step" causality="input" variability="continuous" unit="m3/s" start="0"/>
+    <Float64 name="c1" valueReference="11" description="wave variable at port 1 for the coming step: p1 = c1 + Zc*q1" causality="output" variability="continuous" initial="calculated" unit="Pa"/>
+    <Float64 name="c2" valueReference="12" description="wave variable at port 2 for the coming step: p2 = c2 + Zc*q2" causality="output" variability="continuous" initial="calculated" unit="Pa"/>
+    <Float64 name="zc" valueReference="13" description="characteristic impedance rho*a/area" causality="output" variability="continuous" initial="calculated" unit="Pa.s/m3"/>
+    <Float64 name="delay" valueReference="14" description="delay T = L/a" causality="output" variability="continuous" initial="calculated" unit="s"/>
+    <Float64 name="stored_volume" valueReference="15" description="fluid stored by compression, as of the last step whose port means the line has received" causality="output" variability="continuous" initial="calculated" unit="m3"/>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="11" dependencies=""/>
+    <Output valueReference="12" dependencies=""/>
+    <Output valueReference="13" dependencies=""/>
+    <Output valueReference="14" dependencies=""/>
+    <Output valueReference="15" dependencies=""/>
+    <InitialUnknown valueReference="11"/>
+    <InitialUnknown valueReference="12"/>
+    <InitialUnknown valueReference="13"/>
+    <InitialUnknown valueReference="14"/>
+    <InitialUnknown valueReference="15"/>
+  </ModelStructure>
+</fmiModelDescription>

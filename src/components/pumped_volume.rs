@@ -1,0 +1,431 @@
+//! The pump-fed volume (`crate::hydraulics::volume`) as two Co-Simulation FMUs, one per port
+//! form:
+//! - `PumpedVolume`: a flow port (inputs pump flow and the outflow a valve draws; output the
+//!   pressure), the thesis model's volume when it is split from its valve;
+//! - `PumpedVolumeTlm`: a line end (inputs pump flow, the line's `c` and `zc`; outputs the port's
+//!   mean pressure and flow over the last step, and the volume's pressure).
+
+use serde::{Deserialize, Serialize};
+
+use super::si_units::{FLOW, IMPEDANCE, PA, UNITS, VOLUME};
+use crate::fmi::description::{Capabilities, Description, Experiment};
+use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
+use crate::fmi::variables::{self, Variable, input, output, parameter, time};
+use crate::hydraulics::line::{LineParams, Port, TlmEnd, finite, positive};
+use crate::hydraulics::volume::{PumpedVolume, VolumeParams};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Var {
+    Time,
+    Volume,
+    BulkModulus,
+    InitialPressure,
+    PumpFlow,
+    Outflow,
+    C,
+    Zc,
+    P,
+    Q,
+    Pressure,
+    StoredVolume,
+    Pumped,
+}
+
+const fn with_unit(v: Variable<Var>, unit: &'static str) -> Variable<Var> {
+    Variable {
+        unit: Some(unit),
+        ..v
+    }
+}
+
+const V: VolumeParams = VolumeParams::DEFAULT;
+
+const VOLUME_ROW: Variable<Var> = with_unit(
+    parameter(Var::Volume, "volume", 1, V.volume, "volume V (> 0)"),
+    VOLUME,
+);
+const BULK_ROW: Variable<Var> = with_unit(
+    parameter(
+        Var::BulkModulus,
+        "bulk_modulus",
+        2,
+        V.bulk_modulus,
+        "effective bulk modulus of fluid and walls E (> 0)",
+    ),
+    PA,
+);
+const INITIAL_ROW: Variable<Var> = with_unit(
+    parameter(
+        Var::InitialPressure,
+        "initial_pressure",
+        3,
+        0.0,
+        "pressure at the start (gauge)",
+    ),
+    PA,
+);
+const PUMP_ROW: Variable<Var> = with_unit(
+    input(
+        Var::PumpFlow,
+        "pump_flow",
+        4,
+        1e-4,
+        "pump flow Q into the volume",
+    ),
+    FLOW,
+);
+const STORED_ROW: Variable<Var> = with_unit(
+    output(
+        Var::StoredVolume,
+        "stored_volume",
+        20,
+        &[],
+        "fluid stored by compression (V/E)*p",
+    ),
+    VOLUME,
+);
+const PUMPED_ROW: Variable<Var> = with_unit(
+    output(
+        Var::Pumped,
+        "pumped",
+        21,
+        &[],
+        "volume the pump delivered so far",
+    ),
+    VOLUME,
+);
+
+/// `PumpedVolume`: the flow-port form.
+pub const FLOW_VARIABLES: &[Variable<Var>] = &[
+    time(Var::Time, 0),
+    VOLUME_ROW,
+    BULK_ROW,
+    INITIAL_ROW,
+    PUMP_ROW,
+    with_unit(
+        input(
+            Var::Outflow,
+            "outflow",
+            5,
+            0.0,
+            "flow drawn from the volume (held over a step)",
+        ),
+        FLOW,
+    ),
+    with_unit(
+        output(Var::Pressure, "p", 10, &[], "pressure of the volume"),
+        PA,
+    ),
+    STORED_ROW,
+    PUMPED_ROW,
+];
+
+/// `PumpedVolumeTlm`: the line-end form.
+pub const TLM_VARIABLES: &[Variable<Var>] = &[
+    time(Var::Time, 0),
+    VOLUME_ROW,
+    BULK_ROW,
+    INITIAL_ROW,
+    PUMP_ROW,
+    with_unit(
+        input(Var::C, "c", 6, 0.0, "wave variable of the line at this end"),
+        PA,
+    ),
+    with_unit(
+        input(
+            Var::Zc,
+            "zc",
+            7,
+            LineParams::DEFAULT.impedance(),
+            "characteristic impedance of the line (> 0)",
+        ),
+        IMPEDANCE,
+    ),
+    with_unit(
+        output(
+            Var::P,
+            "p",
+            11,
+            &[Var::C, Var::Zc],
+            "mean port pressure over the last step",
+        ),
+        PA,
+    ),
+    with_unit(
+        output(
+            Var::Q,
+            "q",
+            12,
+            &[Var::C, Var::Zc],
+            "mean flow into the line over the last step, (p - c)/zc",
+        ),
+        FLOW,
+    ),
+    with_unit(
+        output(
+            Var::Pressure,
+            "pressure",
+            13,
+            &[],
+            "pressure of the volume now",
+        ),
+        PA,
+    ),
+    STORED_ROW,
+    PUMPED_ROW,
+];
+
+const CAPABILITIES: Capabilities = Capabilities {
+    model_exchange: false,
+    co_simulation: true,
+    directional_derivatives: false,
+    event_mode: false,
+};
+
+const EXPERIMENT: Experiment = Experiment {
+    start_time: 0.0,
+    stop_time: 1.0,
+    tolerance: 1e-10,
+    step_size: 5e-4,
+};
+
+pub const FLOW_DESCRIPTION: Description = Description {
+    model_name: "PumpedVolume",
+    model_identifier: "PumpedVolume",
+    description: "Pump-fed compliant volume with a flow port: (V/E) p' = Q - outflow",
+    capabilities: CAPABILITIES,
+    default_experiment: EXPERIMENT,
+    units: UNITS,
+    enumerations: &[],
+};
+
+pub const TLM_DESCRIPTION: Description = Description {
+    model_name: "PumpedVolumeTlm",
+    model_identifier: "PumpedVolumeTlm",
+    description: "Pump-fed compliant volume at the end of a TLM line: (V/E) p' = Q - (p - c)/Zc, solved exactly",
+    capabilities: CAPABILITIES,
+    default_experiment: EXPERIMENT,
+    units: UNITS,
+    enumerations: &[],
+};
+
+/// The port form of an instance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+enum Form {
+    Flow,
+    Tlm,
+}
+
+/// What both forms hold: the volume, its parameters before initialization, its port inputs.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct VolumeFmu {
+    params: VolumeParams,
+    initial_pressure: f64,
+    pump_flow: f64,
+    outflow: f64,
+    c: f64,
+    zc: f64,
+    volume: Option<PumpedVolume>,
+    last: Option<Port>,
+}
+
+impl VolumeFmu {
+    fn new(form: Form, vars: &'static [Variable<Var>]) -> Self {
+        let start = |key| variables::start(vars, key);
+        Self {
+            params: VolumeParams {
+                volume: start(Var::Volume),
+                bulk_modulus: start(Var::BulkModulus),
+            },
+            initial_pressure: start(Var::InitialPressure),
+            pump_flow: start(Var::PumpFlow),
+            outflow: if form == Form::Flow {
+                start(Var::Outflow)
+            } else {
+                0.0
+            },
+            c: if form == Form::Tlm {
+                start(Var::C)
+            } else {
+                0.0
+            },
+            zc: LineParams::DEFAULT.impedance(),
+            volume: None,
+            last: None,
+        }
+    }
+
+    /// The volume now, or before initialization the one the parameters describe.
+    fn volume(&self) -> Result<PumpedVolume, ModelError> {
+        match self.volume {
+            Some(v) => Ok(v),
+            None => Ok(PumpedVolume::new(
+                self.params,
+                self.initial_pressure,
+                self.pump_flow,
+            )?),
+        }
+    }
+
+    fn get_real(&self, form: Form, key: Var) -> Result<f64, ModelError> {
+        Ok(match (form, key) {
+            (_, Var::Volume) => self.params.volume,
+            (_, Var::BulkModulus) => self.params.bulk_modulus,
+            (_, Var::InitialPressure) => self.initial_pressure,
+            (_, Var::PumpFlow) => self.pump_flow,
+            (Form::Flow, Var::Outflow) => self.outflow,
+            (Form::Tlm, Var::C) => self.c,
+            (Form::Tlm, Var::Zc) => self.zc,
+            (Form::Tlm, Var::P) => self.port()?.pressure,
+            (Form::Tlm, Var::Q) => self.port()?.flow,
+            (_, Var::Pressure) => self.volume()?.pressure(),
+            (_, Var::StoredVolume) => self.volume()?.stored_volume(),
+            (_, Var::Pumped) => self.volume()?.pumped(),
+            _ => return Err(ModelError(format!("{key:?} is not a Real of this FMU"))),
+        })
+    }
+
+    fn port(&self) -> Result<Port, ModelError> {
+        match self.last {
+            Some(port) => Ok(port),
+            None => Ok(self.volume()?.port(self.c, self.zc)),
+        }
+    }
+
+    fn set_real(&mut self, form: Form, key: Var, value: f64) -> Result<(), ModelError> {
+        match (form, key) {
+            (_, Var::Volume) => self.params.volume = value,
+            (_, Var::BulkModulus) => self.params.bulk_modulus = value,
+            (_, Var::InitialPressure) => self.initial_pressure = value,
+            (_, Var::PumpFlow) => {
+                finite("pump_flow", value)?;
+                self.pump_flow = value;
+                if let Some(v) = self.volume.as_mut() {
+                    v.set_pump_flow(value)?;
+                }
+            }
+            (Form::Flow, Var::Outflow) => {
+                finite("outflow", value)?;
+                self.outflow = value;
+            }
+            (Form::Tlm, Var::C) => {
+                finite("c", value)?;
+                self.c = value;
+            }
+            (Form::Tlm, Var::Zc) => {
+                positive("zc", value)?;
+                self.zc = value;
+            }
+            _ => return Err(ModelError(format!("{key:?} cannot be set"))),
+        }
+        Ok(())
+    }
+
+    fn initialize(&mut self) -> Result<(), ModelError> {
+        self.volume = Some(PumpedVolume::new(
+            self.params,
+            self.initial_pressure,
+            self.pump_flow,
+        )?);
+        self.last = None;
+        Ok(())
+    }
+
+    fn do_step(&mut self, form: Form, h: f64) -> Result<(), ModelError> {
+        let Some(volume) = self.volume.as_mut() else {
+            return Err(ModelError("the volume is not initialized".into()));
+        };
+        let mut next = *volume;
+        match form {
+            Form::Flow => {
+                next.advance_flow(self.outflow, h)?;
+            }
+            Form::Tlm => self.last = Some(next.advance(self.c, self.zc, h)?),
+        }
+        *volume = next;
+        Ok(())
+    }
+}
+
+macro_rules! volume_fmu {
+    ($name:ident, $form:expr, $vars:expr, $description:expr) => {
+        #[derive(Debug, Clone, Serialize, Deserialize)]
+        pub struct $name(VolumeFmu);
+
+        impl FmiModel for $name {
+            type Key = Var;
+            const MODEL_VERSION: &'static str = env!("CARGO_PKG_VERSION");
+            const NUMBER_OF_STATES: usize = 0;
+            const NUMBER_OF_EVENT_INDICATORS: usize = 0;
+
+            fn variables() -> &'static [Variable<Var>] {
+                $vars
+            }
+            fn description() -> &'static Description {
+                &$description
+            }
+            fn new(_kind: Kind) -> Self {
+                Self(VolumeFmu::new($form, $vars))
+            }
+            fn get_real(&self, key: Var) -> Result<f64, ModelError> {
+                self.0.get_real($form, key)
+            }
+            fn get_integer(&self, key: Var) -> Result<i32, ModelError> {
+                Err(ModelError(format!("{key:?} is not an Integer")))
+            }
+            fn set_real(&mut self, key: Var, value: f64) -> Result<(), ModelError> {
+                self.0.set_real($form, key, value)
+            }
+            fn set_integer(&mut self, key: Var, _value: i32) -> Result<(), ModelError> {
+                Err(ModelError(format!("{key:?} cannot be set")))
+            }
+            fn initialize(&mut self, _time: f64) -> Result<(), ModelError> {
+                self.0.initialize()
+            }
+            // No Model Exchange: the FMU is Co-Simulation only and has no states.
+            fn continuous_states(&self, _x: &mut [f64]) {}
+            fn set_continuous_states(&mut self, _x: &[f64]) -> Result<(), ModelError> {
+                Ok(())
+            }
+            fn nominals(&self, _x: &mut [f64]) {}
+            fn derivatives(&self, _dx: &mut [f64]) {}
+            fn event_indicators(&self, _z: &mut [f64]) {}
+            fn event_update(&mut self, _time: f64) -> Result<EventOutcome, ModelError> {
+                Ok(EventOutcome::default())
+            }
+            fn directional_derivative(
+                &self,
+                _unknowns: &[Var],
+                _knowns: &[Var],
+                _seed: &[f64],
+                _out: &mut [f64],
+            ) -> Result<(), ModelError> {
+                Err(ModelError(
+                    "the volume provides no directional derivatives".into(),
+                ))
+            }
+            fn do_step(
+                &mut self,
+                from: f64,
+                to: f64,
+                _stop: bool,
+            ) -> Result<StepOutcome, ModelError> {
+                self.0.do_step($form, to - from)?;
+                Ok(StepOutcome::default())
+            }
+        }
+    };
+}
+
+volume_fmu!(
+    PumpedVolumeFmu,
+    Form::Flow,
+    FLOW_VARIABLES,
+    FLOW_DESCRIPTION
+);
+volume_fmu!(
+    PumpedVolumeTlmFmu,
+    Form::Tlm,
+    TLM_VARIABLES,
+    TLM_DESCRIPTION
+);

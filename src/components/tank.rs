@@ -1,0 +1,217 @@
+//! The tank (`crate::hydraulics::tank`) as a Co-Simulation FMU at the end of a line: inputs the
+//! line's wave variable `c` and impedance `zc`, and the tank pressure (an input: connect it, or
+//! leave it at its start value for a constant tank); outputs the port's mean pressure and flow
+//! over the last step (before the first step: the port at the start) and the delivered volume.
+
+use serde::{Deserialize, Serialize};
+
+use super::si_units::{FLOW, IMPEDANCE, PA, UNITS, VOLUME};
+use crate::fmi::description::{Capabilities, Description, Experiment};
+use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
+use crate::fmi::variables::{self, Variable, input, output, time};
+use crate::hydraulics::line::{LineParams, Port, TlmEnd, finite, positive};
+use crate::hydraulics::tank::Tank;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Var {
+    Time,
+    TankPressure,
+    C,
+    Zc,
+    P,
+    Q,
+    Delivered,
+}
+
+const fn with_unit(v: Variable<Var>, unit: &'static str) -> Variable<Var> {
+    Variable {
+        unit: Some(unit),
+        ..v
+    }
+}
+
+pub const VARIABLES: &[Variable<Var>] = &[
+    time(Var::Time, 0),
+    with_unit(
+        input(Var::TankPressure, "p_tank", 1, 5e5, "tank pressure (gauge)"),
+        PA,
+    ),
+    with_unit(
+        input(Var::C, "c", 2, 5e5, "wave variable of the line at this end"),
+        PA,
+    ),
+    with_unit(
+        input(
+            Var::Zc,
+            "zc",
+            3,
+            LineParams::DEFAULT.impedance(),
+            "characteristic impedance of the line (> 0)",
+        ),
+        IMPEDANCE,
+    ),
+    with_unit(
+        output(
+            Var::P,
+            "p",
+            4,
+            &[Var::TankPressure],
+            "port pressure (the tank pressure)",
+        ),
+        PA,
+    ),
+    with_unit(
+        output(
+            Var::Q,
+            "q",
+            5,
+            &[Var::TankPressure, Var::C, Var::Zc],
+            "mean flow into the line over the last step, (p_tank - c)/zc",
+        ),
+        FLOW,
+    ),
+    with_unit(
+        output(
+            Var::Delivered,
+            "delivered",
+            6,
+            &[],
+            "volume delivered into the line so far",
+        ),
+        VOLUME,
+    ),
+];
+
+pub const DESCRIPTION: Description = Description {
+    model_name: "Tank",
+    model_identifier: "Tank",
+    description: "Constant-pressure tank at the end of a TLM line: q = (p_tank - c)/Zc",
+    capabilities: Capabilities {
+        model_exchange: false,
+        co_simulation: true,
+        directional_derivatives: false,
+        event_mode: false,
+    },
+    default_experiment: Experiment {
+        start_time: 0.0,
+        stop_time: 0.5,
+        tolerance: 1e-10,
+        step_size: 5e-4,
+    },
+    units: UNITS,
+    enumerations: &[],
+};
+
+fn start(key: Var) -> f64 {
+    variables::start(VARIABLES, key)
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TankFmu {
+    tank: Tank,
+    c: f64,
+    zc: f64,
+    /// The means over the last step (none before the first).
+    last: Option<Port>,
+}
+
+impl TankFmu {
+    fn port(&self) -> Port {
+        self.last.unwrap_or_else(|| self.tank.port(self.c, self.zc))
+    }
+}
+
+impl FmiModel for TankFmu {
+    type Key = Var;
+    const MODEL_VERSION: &'static str = env!("CARGO_PKG_VERSION");
+    const NUMBER_OF_STATES: usize = 0;
+    const NUMBER_OF_EVENT_INDICATORS: usize = 0;
+
+    fn variables() -> &'static [Variable<Var>] {
+        VARIABLES
+    }
+
+    fn description() -> &'static Description {
+        &DESCRIPTION
+    }
+
+    fn new(_kind: Kind) -> Self {
+        // The start value is finite, so this does not fail.
+        let tank = Tank::new(start(Var::TankPressure)).unwrap_or_default();
+        Self {
+            tank,
+            c: start(Var::C),
+            zc: start(Var::Zc),
+            last: None,
+        }
+    }
+
+    fn get_real(&self, key: Var) -> Result<f64, ModelError> {
+        Ok(match key {
+            Var::TankPressure => self.tank.pressure(),
+            Var::C => self.c,
+            Var::Zc => self.zc,
+            Var::P => self.port().pressure,
+            Var::Q => self.port().flow,
+            Var::Delivered => self.tank.delivered(),
+            Var::Time => return Err(ModelError("time is not read through getReal".into())),
+        })
+    }
+
+    fn get_integer(&self, key: Var) -> Result<i32, ModelError> {
+        Err(ModelError(format!("{key:?} is not an Integer")))
+    }
+
+    fn set_real(&mut self, key: Var, value: f64) -> Result<(), ModelError> {
+        match key {
+            Var::TankPressure => self.tank.set_pressure(value)?,
+            Var::C => {
+                finite("c", value)?;
+                self.c = value;
+            }
+            Var::Zc => {
+                positive("zc", value)?;
+                self.zc = value;
+            }
+            _ => return Err(ModelError(format!("{key:?} cannot be set"))),
+        }
+        Ok(())
+    }
+
+    fn set_integer(&mut self, key: Var, _value: i32) -> Result<(), ModelError> {
+        Err(ModelError(format!("{key:?} cannot be set")))
+    }
+
+    fn initialize(&mut self, _time: f64) -> Result<(), ModelError> {
+        self.last = None;
+        Ok(())
+    }
+
+    // No Model Exchange: the FMU is Co-Simulation only and has no states.
+    fn continuous_states(&self, _x: &mut [f64]) {}
+    fn set_continuous_states(&mut self, _x: &[f64]) -> Result<(), ModelError> {
+        Ok(())
+    }
+    fn nominals(&self, _x: &mut [f64]) {}
+    fn derivatives(&self, _dx: &mut [f64]) {}
+    fn event_indicators(&self, _z: &mut [f64]) {}
+    fn event_update(&mut self, _time: f64) -> Result<EventOutcome, ModelError> {
+        Ok(EventOutcome::default())
+    }
+    fn directional_derivative(
+        &self,
+        _unknowns: &[Var],
+        _knowns: &[Var],
+        _seed: &[f64],
+        _out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        Err(ModelError(
+            "the tank provides no directional derivatives".into(),
+        ))
+    }
+
+    fn do_step(&mut self, from: f64, to: f64, _stop: bool) -> Result<StepOutcome, ModelError> {
+        self.last = Some(self.tank.advance(self.c, self.zc, to - from)?);
+        Ok(StepOutcome::default())
+    }
+}

@@ -1,0 +1,342 @@
+//! The lossless TLM line (`crate::hydraulics::line`) as a Co-Simulation FMU: inputs the two
+//! ends' step-mean pressure and flow, outputs the wave variables and Zc for the ends, with the
+//! delay buffer inside. A communication step longer than half the delay, or one that changes,
+//! is refused with the reason.
+
+use serde::{Deserialize, Serialize};
+
+use super::si_units::{DENSITY, FLOW, IMPEDANCE, LENGTH, PA, SPEED, TIME, UNITS, VOLUME};
+use crate::fmi::description::{Capabilities, Description, Experiment};
+use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
+use crate::fmi::variables::{self, Variable, input, output, parameter, time};
+use crate::hydraulics::line::{Line, LineParams, Port};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Var {
+    Time,
+    Length,
+    Diameter,
+    WaveSpeed,
+    Density,
+    InitialPressure,
+    InitialFlow,
+    P1,
+    Q1,
+    P2,
+    Q2,
+    C1,
+    C2,
+    Zc,
+    Delay,
+    StoredVolume,
+}
+
+const L: LineParams = LineParams::DEFAULT;
+
+const fn with_unit(v: Variable<Var>, unit: &'static str) -> Variable<Var> {
+    Variable {
+        unit: Some(unit),
+        ..v
+    }
+}
+
+pub const VARIABLES: &[Variable<Var>] = &[
+    time(Var::Time, 0),
+    with_unit(
+        parameter(Var::Length, "length", 1, L.length, "pipe length L (> 0)"),
+        LENGTH,
+    ),
+    with_unit(
+        parameter(
+            Var::Diameter,
+            "diameter",
+            2,
+            L.diameter,
+            "inner diameter (> 0)",
+        ),
+        LENGTH,
+    ),
+    with_unit(
+        parameter(
+            Var::WaveSpeed,
+            "wave_speed",
+            3,
+            L.wave_speed,
+            "speed of sound in the filled pipe a (> 0)",
+        ),
+        SPEED,
+    ),
+    with_unit(
+        parameter(Var::Density, "density", 4, L.density, "fluid density (> 0)"),
+        DENSITY,
+    ),
+    with_unit(
+        parameter(
+            Var::InitialPressure,
+            "initial_pressure",
+            5,
+            0.0,
+            "pressure of the line at rest at the start",
+        ),
+        PA,
+    ),
+    with_unit(
+        parameter(
+            Var::InitialFlow,
+            "initial_flow",
+            6,
+            0.0,
+            "uniform flow from port 1 to port 2 at the start",
+        ),
+        FLOW,
+    ),
+    with_unit(
+        input(
+            Var::P1,
+            "p1",
+            7,
+            0.0,
+            "mean pressure at port 1 over the last step",
+        ),
+        PA,
+    ),
+    with_unit(
+        input(
+            Var::Q1,
+            "q1",
+            8,
+            0.0,
+            "mean flow into the line at port 1 over the last step",
+        ),
+        FLOW,
+    ),
+    with_unit(
+        input(
+            Var::P2,
+            "p2",
+            9,
+            0.0,
+            "mean pressure at port 2 over the last step",
+        ),
+        PA,
+    ),
+    with_unit(
+        input(
+            Var::Q2,
+            "q2",
+            10,
+            0.0,
+            "mean flow into the line at port 2 over the last step",
+        ),
+        FLOW,
+    ),
+    with_unit(
+        output(
+            Var::C1,
+            "c1",
+            11,
+            &[],
+            "wave variable at port 1 for the coming step: p1 = c1 + Zc*q1",
+        ),
+        PA,
+    ),
+    with_unit(
+        output(
+            Var::C2,
+            "c2",
+            12,
+            &[],
+            "wave variable at port 2 for the coming step: p2 = c2 + Zc*q2",
+        ),
+        PA,
+    ),
+    with_unit(
+        output(
+            Var::Zc,
+            "zc",
+            13,
+            &[],
+            "characteristic impedance rho*a/area",
+        ),
+        IMPEDANCE,
+    ),
+    with_unit(output(Var::Delay, "delay", 14, &[], "delay T = L/a"), TIME),
+    with_unit(
+        output(
+            Var::StoredVolume,
+            "stored_volume",
+            15,
+            &[],
+            "fluid stored by compression, as of the last step whose port means the line has received",
+        ),
+        VOLUME,
+    ),
+];
+
+pub const DESCRIPTION: Description = Description {
+    model_name: "TlmLine",
+    model_identifier: "TlmLine",
+    description: "Lossless hydraulic transmission line (TLM): delay L/a, impedance rho*a/area; ends solve p = c + Zc*q",
+    capabilities: Capabilities {
+        model_exchange: false,
+        co_simulation: true,
+        directional_derivatives: false,
+        event_mode: false,
+    },
+    default_experiment: Experiment {
+        start_time: 0.0,
+        stop_time: 0.5,
+        tolerance: 1e-10,
+        step_size: 5e-4,
+    },
+    units: UNITS,
+    enumerations: &[],
+};
+
+fn start(key: Var) -> f64 {
+    variables::start(VARIABLES, key)
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct LineFmu {
+    params: LineParams,
+    initial: (f64, f64),
+    ports: [Port; 2],
+    /// The running line (after initialization).
+    line: Option<Line>,
+}
+
+impl LineFmu {
+    /// The running line, or before initialization the line the parameters describe.
+    fn line(&self) -> Result<Line, ModelError> {
+        match &self.line {
+            Some(line) => Ok(line.clone()),
+            None => Ok(Line::new(self.params, self.initial.0, self.initial.1)?),
+        }
+    }
+}
+
+impl FmiModel for LineFmu {
+    type Key = Var;
+    const MODEL_VERSION: &'static str = env!("CARGO_PKG_VERSION");
+    const NUMBER_OF_STATES: usize = 0;
+    const NUMBER_OF_EVENT_INDICATORS: usize = 0;
+
+    fn variables() -> &'static [Variable<Var>] {
+        VARIABLES
+    }
+
+    fn description() -> &'static Description {
+        &DESCRIPTION
+    }
+
+    fn new(_kind: Kind) -> Self {
+        Self {
+            params: LineParams {
+                length: start(Var::Length),
+                diameter: start(Var::Diameter),
+                wave_speed: start(Var::WaveSpeed),
+                density: start(Var::Density),
+            },
+            initial: (start(Var::InitialPressure), start(Var::InitialFlow)),
+            ports: [Port::default(); 2],
+            line: None,
+        }
+    }
+
+    fn get_real(&self, key: Var) -> Result<f64, ModelError> {
+        let p = &self.params;
+        Ok(match key {
+            Var::Length => p.length,
+            Var::Diameter => p.diameter,
+            Var::WaveSpeed => p.wave_speed,
+            Var::Density => p.density,
+            Var::InitialPressure => self.initial.0,
+            Var::InitialFlow => self.initial.1,
+            Var::P1 => self.ports[0].pressure,
+            Var::Q1 => self.ports[0].flow,
+            Var::P2 => self.ports[1].pressure,
+            Var::Q2 => self.ports[1].flow,
+            Var::C1 => self.line()?.wave_variables()[0],
+            Var::C2 => self.line()?.wave_variables()[1],
+            Var::Zc => self.line()?.impedance(),
+            Var::Delay => self.line()?.delay(),
+            Var::StoredVolume => self.line()?.stored_volume(),
+            Var::Time => return Err(ModelError("time is not read through getReal".into())),
+        })
+    }
+
+    fn get_integer(&self, key: Var) -> Result<i32, ModelError> {
+        Err(ModelError(format!("{key:?} is not an Integer")))
+    }
+
+    fn set_real(&mut self, key: Var, value: f64) -> Result<(), ModelError> {
+        let finite = |name| crate::hydraulics::line::finite(name, value).map_err(ModelError::from);
+        match key {
+            Var::Length => self.params.length = value,
+            Var::Diameter => self.params.diameter = value,
+            Var::WaveSpeed => self.params.wave_speed = value,
+            Var::Density => self.params.density = value,
+            Var::InitialPressure => self.initial.0 = value,
+            Var::InitialFlow => self.initial.1 = value,
+            Var::P1 => {
+                finite("p1")?;
+                self.ports[0].pressure = value;
+            }
+            Var::Q1 => {
+                finite("q1")?;
+                self.ports[0].flow = value;
+            }
+            Var::P2 => {
+                finite("p2")?;
+                self.ports[1].pressure = value;
+            }
+            Var::Q2 => {
+                finite("q2")?;
+                self.ports[1].flow = value;
+            }
+            _ => return Err(ModelError(format!("{key:?} cannot be set"))),
+        }
+        Ok(())
+    }
+
+    fn set_integer(&mut self, key: Var, _value: i32) -> Result<(), ModelError> {
+        Err(ModelError(format!("{key:?} cannot be set")))
+    }
+
+    fn initialize(&mut self, _time: f64) -> Result<(), ModelError> {
+        self.line = Some(Line::new(self.params, self.initial.0, self.initial.1)?);
+        Ok(())
+    }
+
+    // No Model Exchange: the FMU is Co-Simulation only and has no states.
+    fn continuous_states(&self, _x: &mut [f64]) {}
+    fn set_continuous_states(&mut self, _x: &[f64]) -> Result<(), ModelError> {
+        Ok(())
+    }
+    fn nominals(&self, _x: &mut [f64]) {}
+    fn derivatives(&self, _dx: &mut [f64]) {}
+    fn event_indicators(&self, _z: &mut [f64]) {}
+    fn event_update(&mut self, _time: f64) -> Result<EventOutcome, ModelError> {
+        Ok(EventOutcome::default())
+    }
+    fn directional_derivative(
+        &self,
+        _unknowns: &[Var],
+        _knowns: &[Var],
+        _seed: &[f64],
+        _out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        Err(ModelError(
+            "the line provides no directional derivatives".into(),
+        ))
+    }
+
+    fn do_step(&mut self, from: f64, to: f64, _stop: bool) -> Result<StepOutcome, ModelError> {
+        let Some(line) = self.line.as_mut() else {
+            return Err(ModelError("the line is not initialized".into()));
+        };
+        line.advance(to - from, self.ports)?;
+        Ok(StepOutcome::default())
+    }
+}
