@@ -21,15 +21,21 @@
 
 pub mod pumped_volume;
 pub mod relief_valve;
-pub mod si_units;
+pub mod relief_valve_port;
+pub mod relief_valve_si;
+pub mod si_variables;
 pub mod tank;
 pub mod tlm_line;
+pub mod units;
 
 use crate::fmi::registry::{Adapter, adapter};
 
 /// The registry: every FMU of the shared library.
 pub const ADAPTERS: &[Adapter] = &[
     adapter::<relief_valve::ValveFmu>(),
+    adapter::<relief_valve_si::ValveSiFmu>(),
+    adapter::<relief_valve_port::PortFmu<relief_valve_port::PressureDriven>>(),
+    adapter::<relief_valve_port::PortFmu<relief_valve_port::Tlm>>(),
     adapter::<tlm_line::LineFmu>(),
     adapter::<tank::TankFmu>(),
     adapter::<pumped_volume::PumpedVolumeFmu>(),

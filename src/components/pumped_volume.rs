@@ -7,7 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::si_units::{FLOW, IMPEDANCE, PA, UNITS, VOLUME};
+use super::units::SI_UNITS as UNITS;
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Variable, input, output, parameter, time};
@@ -42,7 +42,7 @@ const V: VolumeParams = VolumeParams::DEFAULT;
 
 const VOLUME_ROW: Variable<Var> = with_unit(
     parameter(Var::Volume, "volume", 1, V.volume, "volume V (> 0)"),
-    VOLUME,
+    "m3",
 );
 const BULK_ROW: Variable<Var> = with_unit(
     parameter(
@@ -52,7 +52,7 @@ const BULK_ROW: Variable<Var> = with_unit(
         V.bulk_modulus,
         "effective bulk modulus of fluid and walls E (> 0)",
     ),
-    PA,
+    "Pa",
 );
 const INITIAL_ROW: Variable<Var> = with_unit(
     parameter(
@@ -62,7 +62,7 @@ const INITIAL_ROW: Variable<Var> = with_unit(
         0.0,
         "pressure at the start (gauge)",
     ),
-    PA,
+    "Pa",
 );
 const PUMP_ROW: Variable<Var> = with_unit(
     input(
@@ -72,7 +72,7 @@ const PUMP_ROW: Variable<Var> = with_unit(
         1e-4,
         "pump flow Q into the volume",
     ),
-    FLOW,
+    "m3/s",
 );
 const STORED_ROW: Variable<Var> = with_unit(
     output(
@@ -82,7 +82,7 @@ const STORED_ROW: Variable<Var> = with_unit(
         &[],
         "fluid stored by compression (V/E)*p",
     ),
-    VOLUME,
+    "m3",
 );
 const PUMPED_ROW: Variable<Var> = with_unit(
     output(
@@ -92,7 +92,7 @@ const PUMPED_ROW: Variable<Var> = with_unit(
         &[],
         "volume the pump delivered so far",
     ),
-    VOLUME,
+    "m3",
 );
 
 /// `PumpedVolume`: the flow-port form.
@@ -110,11 +110,11 @@ pub const FLOW_VARIABLES: &[Variable<Var>] = &[
             0.0,
             "flow drawn from the volume (held over a step)",
         ),
-        FLOW,
+        "m3/s",
     ),
     with_unit(
         output(Var::Pressure, "p", 10, &[], "pressure of the volume"),
-        PA,
+        "Pa",
     ),
     STORED_ROW,
     PUMPED_ROW,
@@ -129,7 +129,7 @@ pub const TLM_VARIABLES: &[Variable<Var>] = &[
     PUMP_ROW,
     with_unit(
         input(Var::C, "c", 6, 0.0, "wave variable of the line at this end"),
-        PA,
+        "Pa",
     ),
     with_unit(
         input(
@@ -139,7 +139,7 @@ pub const TLM_VARIABLES: &[Variable<Var>] = &[
             LineParams::DEFAULT.impedance(),
             "characteristic impedance of the line (> 0)",
         ),
-        IMPEDANCE,
+        "Pa.s/m3",
     ),
     with_unit(
         output(
@@ -149,7 +149,7 @@ pub const TLM_VARIABLES: &[Variable<Var>] = &[
             &[Var::C, Var::Zc],
             "mean port pressure over the last step",
         ),
-        PA,
+        "Pa",
     ),
     with_unit(
         output(
@@ -159,7 +159,7 @@ pub const TLM_VARIABLES: &[Variable<Var>] = &[
             &[Var::C, Var::Zc],
             "mean flow into the line over the last step, (p - c)/zc",
         ),
-        FLOW,
+        "m3/s",
     ),
     with_unit(
         output(
@@ -169,7 +169,7 @@ pub const TLM_VARIABLES: &[Variable<Var>] = &[
             &[],
             "pressure of the volume now",
         ),
-        PA,
+        "Pa",
     ),
     STORED_ROW,
     PUMPED_ROW,

@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::si_units::{FLOW, IMPEDANCE, PA, UNITS, VOLUME};
+use super::units::SI_UNITS as UNITS;
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Variable, input, output, time};
@@ -34,11 +34,11 @@ pub const VARIABLES: &[Variable<Var>] = &[
     time(Var::Time, 0),
     with_unit(
         input(Var::TankPressure, "p_tank", 1, 5e5, "tank pressure (gauge)"),
-        PA,
+        "Pa",
     ),
     with_unit(
         input(Var::C, "c", 2, 5e5, "wave variable of the line at this end"),
-        PA,
+        "Pa",
     ),
     with_unit(
         input(
@@ -48,7 +48,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
             LineParams::DEFAULT.impedance(),
             "characteristic impedance of the line (> 0)",
         ),
-        IMPEDANCE,
+        "Pa.s/m3",
     ),
     with_unit(
         output(
@@ -58,7 +58,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
             &[Var::TankPressure],
             "port pressure (the tank pressure)",
         ),
-        PA,
+        "Pa",
     ),
     with_unit(
         output(
@@ -68,7 +68,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
             &[Var::TankPressure, Var::C, Var::Zc],
             "mean flow into the line over the last step, (p_tank - c)/zc",
         ),
-        FLOW,
+        "m3/s",
     ),
     with_unit(
         output(
@@ -78,7 +78,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
             &[],
             "volume delivered into the line so far",
         ),
-        VOLUME,
+        "m3",
     ),
 ];
 

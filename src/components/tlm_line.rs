@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::si_units::{DENSITY, FLOW, IMPEDANCE, LENGTH, PA, SPEED, TIME, UNITS, VOLUME};
+use super::units::SI_UNITS as UNITS;
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Variable, input, output, parameter, time};
@@ -44,7 +44,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
     time(Var::Time, 0),
     with_unit(
         parameter(Var::Length, "length", 1, L.length, "pipe length L (> 0)"),
-        LENGTH,
+        "m",
     ),
     with_unit(
         parameter(
@@ -54,7 +54,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
             L.diameter,
             "inner diameter (> 0)",
         ),
-        LENGTH,
+        "m",
     ),
     with_unit(
         parameter(
@@ -64,11 +64,11 @@ pub const VARIABLES: &[Variable<Var>] = &[
             L.wave_speed,
             "speed of sound in the filled pipe a (> 0)",
         ),
-        SPEED,
+        "m/s",
     ),
     with_unit(
         parameter(Var::Density, "density", 4, L.density, "fluid density (> 0)"),
-        DENSITY,
+        "kg/m3",
     ),
     with_unit(
         parameter(
@@ -78,7 +78,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
             0.0,
             "pressure of the line at rest at the start",
         ),
-        PA,
+        "Pa",
     ),
     with_unit(
         parameter(
@@ -88,7 +88,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
             0.0,
             "uniform flow from port 1 to port 2 at the start",
         ),
-        FLOW,
+        "m3/s",
     ),
     with_unit(
         input(
@@ -98,7 +98,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
             0.0,
             "mean pressure at port 1 over the last step",
         ),
-        PA,
+        "Pa",
     ),
     with_unit(
         input(
@@ -108,7 +108,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
             0.0,
             "mean flow into the line at port 1 over the last step",
         ),
-        FLOW,
+        "m3/s",
     ),
     with_unit(
         input(
@@ -118,7 +118,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
             0.0,
             "mean pressure at port 2 over the last step",
         ),
-        PA,
+        "Pa",
     ),
     with_unit(
         input(
@@ -128,7 +128,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
             0.0,
             "mean flow into the line at port 2 over the last step",
         ),
-        FLOW,
+        "m3/s",
     ),
     with_unit(
         output(
@@ -138,7 +138,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
             &[],
             "wave variable at port 1 for the coming step: p1 = c1 + Zc*q1",
         ),
-        PA,
+        "Pa",
     ),
     with_unit(
         output(
@@ -148,7 +148,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
             &[],
             "wave variable at port 2 for the coming step: p2 = c2 + Zc*q2",
         ),
-        PA,
+        "Pa",
     ),
     with_unit(
         output(
@@ -158,9 +158,9 @@ pub const VARIABLES: &[Variable<Var>] = &[
             &[],
             "characteristic impedance rho*a/area",
         ),
-        IMPEDANCE,
+        "Pa.s/m3",
     ),
-    with_unit(output(Var::Delay, "delay", 14, &[], "delay T = L/a"), TIME),
+    with_unit(output(Var::Delay, "delay", 14, &[], "delay T = L/a"), "s"),
     with_unit(
         output(
             Var::StoredVolume,
@@ -169,7 +169,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
             &[],
             "fluid stored by compression, as of the last step whose port means the line has received",
         ),
-        VOLUME,
+        "m3",
     ),
 ];
 

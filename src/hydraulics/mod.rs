@@ -1,14 +1,26 @@
-//! The valve in physical units and in a hydraulic circuit (`../shared/docs/hydraulics.md`):
-//! the components a circuit is built from, each in the file named after it.
+//! The valve in physical units (`hydraulics.md`): the SI parameter set and its validation
+//! ([`si_params`]), the exact scaling onto `model.md` ([`scaling`]), and the port forms for
+//! circuits, pressure-driven and TLM ([`ports`]). The SI volume + valve runs as
+//! `crate::model::ReliefValve` in scaled variables; the port forms are hybrid models on the same
+//! simulator, bypass included. No equation of `crate::model` is written again here.
 //!
-//! - [`line`]: the lossless transmission line (TLM, §4) and the port contract of its ends;
-//! - [`tank`]: a constant-pressure reservoir as a line end;
-//! - [`volume`]: a pump-fed compliant volume, as a line end or with a flow port;
-//! - [`stability`]: the linearised valve + line and the quarter-wave instability (§5);
-//! - [`circuit`]: the components coupled in one process with a co-simulation master's exchange.
+//! The circuit around it (§4–5), each component in the file named after it: the lossless
+//! transmission line and the port contract of its ends ([`line`]), a tank ([`tank`]), a pump-fed
+//! volume as a line end or with a flow port ([`volume`]), the linearised valve + line and the
+//! quarter-wave instability ([`stability`]), and the components coupled in one process with a
+//! co-simulation master's exchange ([`circuit`]).
 
 pub mod circuit;
 pub mod line;
+pub mod ports;
+pub mod scaling;
+pub mod si_params;
 pub mod stability;
 pub mod tank;
 pub mod volume;
+
+pub use ports::{Inlet, PortValve, tlm_pressure};
+pub use scaling::{
+    Groups, Physical, Scales, ScalingError, from_dimensionless, groups, to_dimensionless,
+};
+pub use si_params::{PoppetValve, SiError, VolumeValve};
