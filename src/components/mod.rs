@@ -19,6 +19,7 @@
 //!    adapter's table and units are consistent, the checked-in files are current) and
 //!    `fmi_fuzz` (every adapter survives random calls) cover it from then on.
 
+pub mod circuit_ends;
 pub mod pumped_volume;
 pub mod relief_valve;
 pub mod relief_valve_port;

@@ -160,6 +160,16 @@ pub enum LineError {
     },
 }
 
+/// What an end reports of a step: its means over the step (exact and conservative), or its
+/// values at the end of the step (a component that cannot integrate its flow); the line then
+/// takes the trapezoid of successive values as the step's wave, which is second order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Sampling {
+    #[default]
+    Mean,
+    Point,
+}
+
 /// A line with its waves in transit.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Line {
@@ -179,6 +189,9 @@ pub struct Line {
     steps: i64,
     /// The wave variables `c1, c2` for the current step.
     c: [f64; 2],
+    sampling: [Sampling; 2],
+    /// For a port with point values: the wave at the start of the step last received.
+    last_point: [f64; 2],
 }
 
 impl Line {
@@ -202,7 +215,16 @@ impl Line {
             first: 0,
             steps: 0,
             c: [history[1], history[0]],
+            sampling: [Sampling::Mean; 2],
+            last_point: history,
         })
+    }
+
+    /// Says how the end at `port` (0 or 1) reports its steps (before the first step).
+    pub fn set_sampling(&mut self, port: usize, sampling: Sampling) {
+        if let Some(slot) = self.sampling.get_mut(port) {
+            *slot = sampling;
+        }
     }
 
     pub fn params(&self) -> &LineParams {
@@ -241,8 +263,9 @@ impl Line {
     }
 
     /// Takes one communication step of length `h`. `ports` are the ends' averages over the
-    /// previous step (what a master hands over at the start of this one); at the first step
-    /// there is no previous step and they are not used. Afterwards [`Line::wave_variables`]
+    /// previous step, or their values at its end (what a master hands over at the start of this
+    /// one); at the first step there is no previous step, and they are used only as the start
+    /// values of a port with [`Sampling::Point`]. Afterwards [`Line::wave_variables`]
     /// holds the wave variables for the next step.
     pub fn advance(&mut self, h: f64, ports: [Port; 2]) -> Result<(), LineError> {
         self.check_step(h)?;
@@ -268,9 +291,23 @@ impl Line {
                 n
             };
         }
+        let waves = [ports[0].wave(self.zc), ports[1].wave(self.zc)];
         if self.steps > 0 {
-            self.cells
-                .push_back([ports[0].wave(self.zc), ports[1].wave(self.zc)]);
+            let mut cell = waves;
+            for ((slot, sampling), last) in
+                cell.iter_mut().zip(&self.sampling).zip(&self.last_point)
+            {
+                if *sampling == Sampling::Point {
+                    *slot = 0.5 * (last + *slot);
+                }
+            }
+            self.cells.push_back(cell);
+        }
+        for ((last, sampling), wave) in self.last_point.iter_mut().zip(&self.sampling).zip(waves) {
+            if *sampling == Sampling::Point {
+                // At the first step: the end's value at the start.
+                *last = wave;
+            }
         }
         self.steps += 1;
         // c1 for the next step is the wave that entered port 2 one delay earlier, and vice versa.

@@ -265,6 +265,17 @@ impl QuarterWave {
         roots
     }
 
+    /// Follows `root` of the line of length `from` by continuation to the length `to`.
+    pub fn track(&self, root: Root, from: f64, to: f64) -> Option<Root> {
+        const STEPS: usize = 200;
+        let mut s = root.s();
+        for i in 1..=STEPS {
+            let length = from + (to - from) * i as f64 / STEPS as f64;
+            s = self.newton(s, length)?;
+        }
+        Some(Root::of(s))
+    }
+
     /// The rightmost root at a length.
     pub fn rightmost(&self, length: f64) -> Option<Root> {
         self.roots_near(length, &[]).first().copied()
@@ -317,6 +328,19 @@ impl QuarterWave {
             root,
             quarter_wave_frequency: self.line.wave_speed / (4.0 * length),
             valve_frequency: self.valve.natural_frequency() / std::f64::consts::TAU,
+        }
+    }
+}
+
+impl From<&super::PoppetValve> for LinearValve {
+    fn from(v: &super::PoppetValve) -> Self {
+        Self {
+            mass: v.mass,
+            stiffness: v.stiffness,
+            damping: v.damping,
+            precompression: v.precompression(),
+            area: v.area(),
+            flow_coefficient: v.flow_coefficient(),
         }
     }
 }
