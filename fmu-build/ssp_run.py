@@ -61,8 +61,11 @@ def read_system(ssp: pathlib.Path):
         for comp, conn in (ends[:2], ends[2:]):
             if comp not in components or conn not in [k for k, _ in components[comp]["connectors"]]:
                 raise SystemError_(f"{ssp}: connection names an unknown connector {comp}.{conn}")
-        connections.append(((ends[0], ends[1]), (ends[2], ends[3])))
-    fed = {to for _, to in connections}
+        lt = link.find("ssc:LinearTransformation", NS)
+        factor = float(lt.get("factor", "1")) if lt is not None else 1.0
+        offset = float(lt.get("offset", "0")) if lt is not None else 0.0
+        connections.append(((ends[0], ends[1]), (ends[2], ends[3]), factor, offset))
+    fed = {link[1] for link in connections}
     for name, c in components.items():
         for k, kind in c["connectors"]:
             if kind == "input" and (name, k) not in fed:
@@ -110,9 +113,10 @@ def run_fmpy(ssp, components, connections, start, stop, step, overrides):
         slaves[name] = slave
 
     def transfer():
-        values = {(c, k): slaves[c].getReal([refs[c][k]])[0] for (c, k), _ in connections}
-        for (src, (comp, conn)) in connections:
-            slaves[comp].setReal([refs[comp][conn]], [values[src]])
+        # Read every output first, then set the inputs (Jacobi, as libcosim does).
+        values = {(c, k): slaves[c].getReal([refs[c][k]])[0] for (c, k), _, _, _ in connections}
+        for src, (comp, conn), factor, offset in connections:
+            slaves[comp].setReal([refs[comp][conn]], [factor * values[src] + offset])
 
     def sample(t):
         return [t] + [slaves[c].getReal([refs[c][k]])[0] for c, k in columns(components)]

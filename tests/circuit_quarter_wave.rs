@@ -3,54 +3,21 @@
 //! open equilibrium decays, above it grows into flutter; the rate and frequency of the measured
 //! oscillation are those of the rightmost root.
 
-use relief_valve::components::circuit_ends::TlmValve;
-use relief_valve::components::si_variables::SiVar;
-use relief_valve::hydraulics::PoppetValve;
+use relief_valve::components::circuit_ends::{TlmValve, quarter_wave};
 use relief_valve::hydraulics::circuit::LineCircuit;
-use relief_valve::hydraulics::line::{Line, LineParams, Sampling};
-use relief_valve::hydraulics::stability::{LineImpedance, LinearValve, QuarterWave, Root};
+use relief_valve::hydraulics::stability::{QuarterWave, Root};
 use relief_valve::hydraulics::tank::Tank;
 
 const TANK: f64 = 6e5;
 
-fn line_params(length: f64) -> LineParams {
-    LineParams {
-        length,
-        ..LineParams::DEFAULT
-    }
-}
-
 fn linearisation() -> QuarterWave {
-    let lp = LineParams::DEFAULT;
-    QuarterWave::new(
-        LinearValve::from(&PoppetValve::EXAMPLE),
-        LineImpedance {
-            impedance: lp.impedance(),
-            wave_speed: lp.wave_speed,
-        },
-        TANK,
-    )
-    .unwrap()
+    quarter_wave(1.0, TANK, 16.0, 0.0).unwrap().1
 }
 
 type Circuit = LineCircuit<Tank, TlmValve>;
 
-/// The circuit at the open equilibrium, the lift disturbed by `kick` (relative).
 fn circuit(length: f64, steps_per_delay: f64, kick: f64) -> Circuit {
-    let eq = linearisation().equilibrium;
-    let params = line_params(length);
-    let mut line = Line::new(params, TANK, eq.flow).unwrap();
-    line.set_sampling(1, Sampling::Point);
-    let [_, c2] = line.wave_variables();
-    let valve = TlmValve::new(
-        &PoppetValve::EXAMPLE,
-        eq.lift * (1.0 + kick),
-        0.0,
-        [(SiVar::Wave, c2), (SiVar::Impedance, line.impedance())],
-    )
-    .unwrap();
-    let h = params.delay() / steps_per_delay;
-    LineCircuit::new(Tank::new(TANK).unwrap(), line, valve, h).unwrap()
+    quarter_wave(length, TANK, steps_per_delay, kick).unwrap().0
 }
 
 /// Growth rate and angular frequency of the lift's oscillation, from the peaks of the lift over

@@ -53,6 +53,8 @@ pub struct Component {
 pub struct Connection {
     pub from: (String, String),
     pub to: (String, String),
+    /// A factor on the way (`ssc:LinearTransformation`), for a sign convention that differs.
+    pub factor: Option<f64>,
 }
 
 impl Connection {
@@ -60,7 +62,14 @@ impl Connection {
         Self {
             from: (from.0.into(), from.1.into()),
             to: (to.0.into(), to.1.into()),
+            factor: None,
         }
+    }
+
+    /// The same connection with the value multiplied by `factor`.
+    pub fn scaled(mut self, factor: f64) -> Self {
+        self.factor = Some(factor);
+        self
     }
 }
 
@@ -176,6 +185,12 @@ impl System {
                     link.from.0, link.from.1, link.to.0, link.to.1
                 ));
             }
+            if link.factor.is_some_and(|f| !f.is_finite()) {
+                return Err(format!(
+                    "connection to {}.{}: factor is not finite",
+                    link.to.0, link.to.1
+                ));
+            }
             if !fed.insert(link.to.clone()) {
                 return Err(format!(
                     "input {}.{} is connected twice",
@@ -269,13 +284,20 @@ impl System {
         }
         x.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
         for link in &self.connections {
-            x.push_str(&format!(
-                "      <ssd:Connection startElement=\"{}\" startConnector=\"{}\" endElement=\"{}\" endConnector=\"{}\"/>\n",
+            let ends = format!(
+                "startElement=\"{}\" startConnector=\"{}\" endElement=\"{}\" endConnector=\"{}\"",
                 escape(&link.from.0),
                 escape(&link.from.1),
                 escape(&link.to.0),
                 escape(&link.to.1)
-            ));
+            );
+            match link.factor {
+                None => x.push_str(&format!("      <ssd:Connection {ends}/>\n")),
+                Some(f) => x.push_str(&format!(
+                    "      <ssd:Connection {ends}>\n        <ssc:LinearTransformation factor=\"{}\" offset=\"0.0\"/>\n      </ssd:Connection>\n",
+                    number(f)
+                )),
+            }
         }
         x.push_str("    </ssd:Connections>\n  </ssd:System>\n");
         if !used_units.is_empty() {

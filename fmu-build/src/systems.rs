@@ -7,6 +7,8 @@ use std::path::{Path, PathBuf};
 use relief_valve::components::by_identifier;
 use relief_valve::fmi::variables::Causality;
 use relief_valve::hydraulics::line::LineParams;
+use relief_valve::hydraulics::stability::{LinearValve, StabilityError};
+use relief_valve::hydraulics::{PoppetValve, Scales, VolumeValve};
 
 use crate::ssp::{Component, Connection, Connector, Kind, System};
 
@@ -117,12 +119,126 @@ pub fn volume_line_tank(fmu_dir: &Path) -> Result<System, String> {
     })
 }
 
+/// The tank pressure of the quarter-wave circuit: 20 % over the valve's set pressure.
+pub const QUARTER_WAVE_TANK: f64 = 6e5;
+/// Its line length: 2.25 m is 1.2·L_c for the valve of hydraulics.md §2 on the default line
+/// (L_c = 1.8747 m), and its delay 1.8 ms divides into 16 steps of a whole number of
+/// nanoseconds (libcosim's clock).
+pub const QUARTER_WAVE_LENGTH: f64 = 2.25;
+pub const QUARTER_WAVE_STEPS_PER_DELAY: f64 = 16.0;
+
+/// tank → line → TLM valve, at the valve's open equilibrium with the lift disturbed by 1e-4.
+/// The line length is a parameter (`line.length`; give a step of at most half its delay).
+pub fn quarter_wave(fmu_dir: &Path) -> Result<System, String> {
+    let valve = PoppetValve::EXAMPLE;
+    let eq = LinearValve::from(&valve)
+        .equilibrium(QUARTER_WAVE_TANK)
+        .map_err(|e: StabilityError| e.to_string())?;
+    let line = LineParams {
+        length: QUARTER_WAVE_LENGTH,
+        ..LineParams::DEFAULT
+    };
+    let parts = [
+        Part {
+            name: "tank",
+            model: "Tank",
+            connectors: &["c", "zc", "p", "q"],
+            parameters: vec![("p_tank", QUARTER_WAVE_TANK)],
+        },
+        Part {
+            name: "line",
+            model: "TlmLine",
+            connectors: &["p1", "q1", "p2", "q2", "c1", "c2", "zc", "stored_volume"],
+            parameters: vec![
+                ("length", line.length),
+                ("initial_pressure", QUARTER_WAVE_TANK),
+                ("initial_flow", eq.flow),
+                ("port2_sampling", 1.0),
+            ],
+        },
+        Part {
+            name: "valve",
+            model: "ReliefValveTLM",
+            connectors: &["wave", "impedance", "pressure", "valve_flow", "lift"],
+            parameters: vec![("lift", eq.lift * (1.0 + 1e-4))],
+        },
+    ];
+    let mut connections = line_links("line", ["tank", "valve"]);
+    // The valve's ports are named after the valve, its flow leaves the line.
+    connections.retain(|c| c.from.0 != "valve" && c.to.0 != "valve");
+    connections.extend([
+        Connection::new(("line", "c2"), ("valve", "wave")),
+        Connection::new(("line", "zc"), ("valve", "impedance")),
+        Connection::new(("valve", "pressure"), ("line", "p2")),
+        Connection::new(("valve", "valve_flow"), ("line", "q2")).scaled(-1.0),
+    ]);
+    Ok(System {
+        name: "QuarterWave".into(),
+        description: "tank, lossless line, TLM relief valve: the quarter-wave instability".into(),
+        components: parts
+            .iter()
+            .map(|p| component(p, fmu_dir))
+            .collect::<Result<_, _>>()?,
+        connections,
+        start: 0.0,
+        stop: 0.3,
+        step: line.delay() / QUARTER_WAVE_STEPS_PER_DELAY,
+    })
+}
+
+/// The thesis's pump flow q = 0.01, in SI for the valve of hydraulics.md §2.
+pub fn thesis_pump_flow() -> f64 {
+    0.01 * Scales::of(&PoppetValve::EXAMPLE).q_ref
+}
+
+/// pump → volume → pressure-driven valve: the thesis model split into two FMUs, from the
+/// release state (shut, at the set pressure).
+pub fn thesis_split(fmu_dir: &Path) -> Result<System, String> {
+    let vv = VolumeValve::EXAMPLE;
+    let parts = [
+        Part {
+            name: "volume",
+            model: "PumpedVolume",
+            connectors: &["outflow", "p"],
+            parameters: vec![
+                ("volume", vv.volume),
+                ("bulk_modulus", vv.bulk_modulus),
+                ("initial_pressure", vv.valve.set_pressure),
+                ("pump_flow", thesis_pump_flow()),
+            ],
+        },
+        Part {
+            name: "valve",
+            model: "ReliefValvePressure",
+            connectors: &["inlet_pressure", "valve_flow", "lift"],
+            parameters: vec![("back_pressure", 0.0)],
+        },
+    ];
+    Ok(System {
+        name: "ThesisSplit".into(),
+        description:
+            "pump-fed volume and pressure-driven relief valve: the thesis model in two FMUs".into(),
+        components: parts
+            .iter()
+            .map(|p| component(p, fmu_dir))
+            .collect::<Result<_, _>>()?,
+        connections: vec![
+            Connection::new(("volume", "p"), ("valve", "inlet_pressure")),
+            Connection::new(("valve", "valve_flow"), ("volume", "outflow")),
+        ],
+        start: 0.0,
+        stop: 0.1,
+        step: 1e-5,
+    })
+}
+
 /// Every system, as (file name, system).
 pub fn all(fmu_dir: &Path) -> Result<Vec<(String, System)>, String> {
-    Ok(vec![(
-        "VolumeLineTank.ssp".into(),
-        volume_line_tank(fmu_dir)?,
-    )])
+    Ok(vec![
+        ("VolumeLineTank.ssp".into(), volume_line_tank(fmu_dir)?),
+        ("QuarterWave.ssp".into(), quarter_wave(fmu_dir)?),
+        ("ThesisSplit.ssp".into(), thesis_split(fmu_dir)?),
+    ])
 }
 
 /// Writes every system next to the FMUs; returns their paths.

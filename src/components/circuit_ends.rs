@@ -5,8 +5,10 @@
 
 use crate::fmi::model_interface::{FmiModel, Kind, ModelError};
 use crate::hydraulics::PoppetValve;
-use crate::hydraulics::circuit::PressureDriven as PressureDrivenEnd;
-use crate::hydraulics::line::{EndError, Port, TlmEnd};
+use crate::hydraulics::circuit::{LineCircuit, PressureDriven as PressureDrivenEnd};
+use crate::hydraulics::line::{EndError, Line, LineParams, Port, Sampling, TlmEnd};
+use crate::hydraulics::stability::{LineImpedance, LinearValve, QuarterWave};
+use crate::hydraulics::tank::Tank;
 
 use super::relief_valve_port::{PortFmu, PressureDriven, Tlm};
 use super::si_variables::SiVar;
@@ -125,4 +127,47 @@ impl PressureDrivenEnd for PressureValve {
         self.step([(SiVar::InletPressure, p), (SiVar::BackPressure, 0.0)], h)?;
         self.fmu.get_real(SiVar::ValveFlow).map_err(end_error)
     }
+}
+
+/// The quarter-wave circuit, tank → line → TLM valve (the valve of hydraulics.md §2 on a line
+/// of `LineParams::DEFAULT` but for its length), at the valve's open equilibrium for the tank
+/// pressure, with the lift disturbed by the relative `kick`; communication step T/`steps_per_delay`.
+pub fn quarter_wave(
+    length: f64,
+    tank_pressure: f64,
+    steps_per_delay: f64,
+    kick: f64,
+) -> Result<(LineCircuit<Tank, TlmValve>, QuarterWave), String> {
+    let params = LineParams {
+        length,
+        ..LineParams::DEFAULT
+    };
+    let valve = PoppetValve::EXAMPLE;
+    let linear = QuarterWave::new(
+        LinearValve::from(&valve),
+        LineImpedance {
+            impedance: params.impedance(),
+            wave_speed: params.wave_speed,
+        },
+        tank_pressure,
+    )
+    .map_err(|e| e.to_string())?;
+    let eq = linear.equilibrium;
+    let mut line = Line::new(params, tank_pressure, eq.flow).map_err(|e| e.to_string())?;
+    line.set_sampling(1, Sampling::Point);
+    let [_, c2] = line.wave_variables();
+    let end = TlmValve::new(
+        &valve,
+        eq.lift * (1.0 + kick),
+        0.0,
+        [(SiVar::Wave, c2), (SiVar::Impedance, line.impedance())],
+    )
+    .map_err(|e| e.0)?;
+    if !(steps_per_delay.is_finite() && steps_per_delay > 0.0) {
+        return Err(format!("steps per delay {steps_per_delay} is not positive"));
+    }
+    let tank = Tank::new(tank_pressure).map_err(|e| e.to_string())?;
+    let circuit = LineCircuit::new(tank, line, end, params.delay() / steps_per_delay)
+        .map_err(|e| e.to_string())?;
+    Ok((circuit, linear))
 }

@@ -9,7 +9,7 @@ use super::units::SI_UNITS as UNITS;
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Variable, input, output, parameter, time};
-use crate::hydraulics::line::{Line, LineParams, Port};
+use crate::hydraulics::line::{Line, LineParams, Port, Sampling};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Var {
@@ -20,6 +20,8 @@ pub enum Var {
     Density,
     InitialPressure,
     InitialFlow,
+    Port1Sampling,
+    Port2Sampling,
     P1,
     Q1,
     P2,
@@ -201,6 +203,7 @@ fn start(key: Var) -> f64 {
 pub struct LineFmu {
     params: LineParams,
     initial: (f64, f64),
+    sampling: [f64; 2],
     ports: [Port; 2],
     /// The running line (after initialization).
     line: Option<Line>,
@@ -211,8 +214,24 @@ impl LineFmu {
     fn line(&self) -> Result<Line, ModelError> {
         match &self.line {
             Some(line) => Ok(line.clone()),
-            None => Ok(Line::new(self.params, self.initial.0, self.initial.1)?),
+            None => self.fresh_line(),
         }
+    }
+
+    /// The line the parameters describe, at the start.
+    fn fresh_line(&self) -> Result<Line, ModelError> {
+        let mut line = Line::new(self.params, self.initial.0, self.initial.1)?;
+        for (port, value) in self.sampling.iter().enumerate() {
+            line.set_sampling(
+                port,
+                if *value == 1.0 {
+                    Sampling::Point
+                } else {
+                    Sampling::Mean
+                },
+            );
+        }
+        Ok(line)
     }
 }
 
@@ -239,6 +258,7 @@ impl FmiModel for LineFmu {
                 density: start(Var::Density),
             },
             initial: (start(Var::InitialPressure), start(Var::InitialFlow)),
+            sampling: [start(Var::Port1Sampling), start(Var::Port2Sampling)],
             ports: [Port::default(); 2],
             line: None,
         }
@@ -253,6 +273,8 @@ impl FmiModel for LineFmu {
             Var::Density => p.density,
             Var::InitialPressure => self.initial.0,
             Var::InitialFlow => self.initial.1,
+            Var::Port1Sampling => self.sampling[0],
+            Var::Port2Sampling => self.sampling[1],
             Var::P1 => self.ports[0].pressure,
             Var::Q1 => self.ports[0].flow,
             Var::P2 => self.ports[1].pressure,
@@ -279,6 +301,14 @@ impl FmiModel for LineFmu {
             Var::Density => self.params.density = value,
             Var::InitialPressure => self.initial.0 = value,
             Var::InitialFlow => self.initial.1 = value,
+            Var::Port1Sampling | Var::Port2Sampling => {
+                if value != 0.0 && value != 1.0 {
+                    return Err(ModelError(format!(
+                        "{key:?} = {value}: 0 (means over the step) or 1 (values at its end)"
+                    )));
+                }
+                self.sampling[usize::from(key == Var::Port2Sampling)] = value;
+            }
             Var::P1 => {
                 finite("p1")?;
                 self.ports[0].pressure = value;
@@ -305,7 +335,7 @@ impl FmiModel for LineFmu {
     }
 
     fn initialize(&mut self, _time: f64) -> Result<(), ModelError> {
-        self.line = Some(Line::new(self.params, self.initial.0, self.initial.1)?);
+        self.line = Some(self.fresh_line()?);
         Ok(())
     }
 

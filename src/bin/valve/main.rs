@@ -4,6 +4,7 @@
 mod bench;
 mod bifurcation;
 mod border;
+mod circuit;
 mod common;
 mod equilibrium;
 mod family;
@@ -48,6 +49,8 @@ enum Command {
     Map(map::MapArgs),
     /// Reference scales and dimensionless groups of an SI valve, or the SI valve of a point.
     Scale(scale::ScaleArgs),
+    /// The valve at the end of a line from a tank (quarter-wave circuit): CSV, SVG, stability.
+    Circuit(circuit::CircuitArgs),
 }
 
 /// Parses the arguments; a usage error is reported in one line with exit status 2.
@@ -87,6 +90,7 @@ fn main() {
         Command::Equilibrium(args) => equilibrium::run(args),
         Command::Map(args) => map::run(args),
         Command::Scale(args) => scale::run(args),
+        Command::Circuit(args) => circuit::run(args),
     };
     if let Err(common::CliError(message)) = result {
         eprintln!("valve: error: {}", message.replace('\n', " "));
