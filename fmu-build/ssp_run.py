@@ -136,8 +136,9 @@ def run_fmpy(ssp, components, connections, start, stop, step, overrides):
                 s.doStep(currentCommunicationPoint=t, communicationStepSize=step)
             except FMICallException as e:
                 raise SystemError_(f"{name}: fmi2DoStep at t = {t}: {e}") from e
-        transfer()
+        # Sampled as libcosim's observer does: the outputs of the step, before the exchange.
         rows.append(sample(start + (k + 1) * step))
+        transfer()
     for s in slaves.values():
         s.terminate()
         s.freeInstance()
@@ -184,7 +185,27 @@ def run_libcosim(ssp, components, connections, start, stop, step, overrides):
     return rows
 
 
+def run_isolated(argv) -> int:
+    """libcosimpy 0.0.6 aborts the whole process (SIGABRT) when an FMU refuses initialisation:
+    run it in a child process and report that as a clear error."""
+    import os
+    import subprocess
+    env = dict(os.environ, SSP_RUN_CHILD="1")
+    child = subprocess.run([sys.executable, __file__, *argv], env=env, capture_output=True, text=True)
+    sys.stdout.write(child.stdout)
+    if child.returncode >= 0:
+        sys.stderr.write(child.stderr)
+        return child.returncode
+    reasons = [line for line in child.stderr.splitlines() if "rror" in line and "FMI2XML" not in line]
+    reason = reasons[-1].strip() if reasons else "no message"
+    print(f"ssp_run: libcosim aborted (signal {-child.returncode}): {reason}", file=sys.stderr)
+    return 2
+
+
 def main() -> int:
+    import os
+    if "--engine" in sys.argv and "libcosim" in sys.argv and not os.environ.get("SSP_RUN_CHILD"):
+        return run_isolated(sys.argv[1:])
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("ssp", type=pathlib.Path)
     parser.add_argument("--engine", choices=["libcosim", "fmpy"], required=True)
@@ -207,7 +228,12 @@ def main() -> int:
                 raise SystemError_(f"--set {item}: expected COMPONENT.VARIABLE=VALUE with a component of the system")
             overrides.setdefault(comp, {})[var] = float(value)
         run = run_libcosim if args.engine == "libcosim" else run_fmpy
-        rows = run(args.ssp, components, connections, start, stop, step, overrides)
+        try:
+            rows = run(args.ssp, components, connections, start, stop, step, overrides)
+        except SystemError_:
+            raise
+        except Exception as e:  # an FMU's refusal as the engine reports it (FMICallException, ...)
+            raise SystemError_(f"{args.engine}: {type(e).__name__}: {e}") from e
     except (SystemError_, ValueError) as e:
         print(f"ssp_run: {e}", file=sys.stderr)
         return 2

@@ -11,13 +11,15 @@ use relief_valve::hydraulics::tank::Tank;
 const TANK: f64 = 6e5;
 
 fn linearisation() -> QuarterWave {
-    quarter_wave(1.0, TANK, 16.0, 0.0).unwrap().1
+    quarter_wave(1.0, TANK, 16.0, Some(0.0)).unwrap().1
 }
 
 type Circuit = LineCircuit<Tank, TlmValve>;
 
 fn circuit(length: f64, steps_per_delay: f64, kick: f64) -> Circuit {
-    quarter_wave(length, TANK, steps_per_delay, kick).unwrap().0
+    quarter_wave(length, TANK, steps_per_delay, Some(kick))
+        .unwrap()
+        .0
 }
 
 /// Growth rate and angular frequency of the lift's oscillation, from the peaks of the lift over

@@ -127,11 +127,13 @@ pub const QUARTER_WAVE_TANK: f64 = 6e5;
 pub const QUARTER_WAVE_LENGTH: f64 = 2.25;
 pub const QUARTER_WAVE_STEPS_PER_DELAY: f64 = 16.0;
 
-/// tank → line → TLM valve, at the valve's open equilibrium with the lift disturbed by 1e-4.
-/// The line length is a parameter (`line.length`; give a step of at most half its delay).
+/// tank → line → TLM valve, from rest: the valve shut (its start lift is not a parameter a
+/// system file may set), the line at the tank pressure. The line length is a parameter
+/// (`line.length`; give a step of at most half its delay).
 pub fn quarter_wave(fmu_dir: &Path) -> Result<System, String> {
     let valve = PoppetValve::EXAMPLE;
-    let eq = LinearValve::from(&valve)
+    // Refuse a tank pressure at which the valve would stay shut.
+    LinearValve::from(&valve)
         .equilibrium(QUARTER_WAVE_TANK)
         .map_err(|e: StabilityError| e.to_string())?;
     let line = LineParams {
@@ -152,7 +154,6 @@ pub fn quarter_wave(fmu_dir: &Path) -> Result<System, String> {
             parameters: vec![
                 ("length", line.length),
                 ("initial_pressure", QUARTER_WAVE_TANK),
-                ("initial_flow", eq.flow),
                 ("port2_sampling", 1.0),
             ],
         },
@@ -160,7 +161,7 @@ pub fn quarter_wave(fmu_dir: &Path) -> Result<System, String> {
             name: "valve",
             model: "ReliefValveTLM",
             connectors: &["wave", "impedance", "pressure", "valve_flow", "lift"],
-            parameters: vec![("lift", eq.lift * (1.0 + 1e-4))],
+            parameters: vec![],
         },
     ];
     let mut connections = line_links("line", ["tank", "valve"]);

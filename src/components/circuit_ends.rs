@@ -132,11 +132,13 @@ impl PressureDrivenEnd for PressureValve {
 /// The quarter-wave circuit, tank → line → TLM valve (the valve of hydraulics.md §2 on a line
 /// of `LineParams::DEFAULT` but for its length), at the valve's open equilibrium for the tank
 /// pressure, with the lift disturbed by the relative `kick`; communication step T/`steps_per_delay`.
+/// With `kick = None` it starts from rest instead: the valve shut, the line still at the tank
+/// pressure (what the QuarterWave system file does, as a system file cannot set a lift).
 pub fn quarter_wave(
     length: f64,
     tank_pressure: f64,
     steps_per_delay: f64,
-    kick: f64,
+    kick: Option<f64>,
 ) -> Result<(LineCircuit<Tank, TlmValve>, QuarterWave), String> {
     let params = LineParams {
         length,
@@ -153,12 +155,16 @@ pub fn quarter_wave(
     )
     .map_err(|e| e.to_string())?;
     let eq = linear.equilibrium;
-    let mut line = Line::new(params, tank_pressure, eq.flow).map_err(|e| e.to_string())?;
+    let (flow, lift) = match kick {
+        Some(kick) => (eq.flow, eq.lift * (1.0 + kick)),
+        None => (0.0, 0.0),
+    };
+    let mut line = Line::new(params, tank_pressure, flow).map_err(|e| e.to_string())?;
     line.set_sampling(1, Sampling::Point);
     let [_, c2] = line.wave_variables();
     let end = TlmValve::new(
         &valve,
-        eq.lift * (1.0 + kick),
+        lift,
         0.0,
         [(SiVar::Wave, c2), (SiVar::Impedance, line.impedance())],
     )

@@ -92,6 +92,20 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "m3/s",
     ),
+    parameter(
+        Var::Port1Sampling,
+        "port1_sampling",
+        16,
+        0.0,
+        "what the end at port 1 reports: 0 = means over the step, 1 = values at the end of the step",
+    ),
+    parameter(
+        Var::Port2Sampling,
+        "port2_sampling",
+        17,
+        0.0,
+        "what the end at port 2 reports: 0 = means over the step, 1 = values at the end of the step",
+    ),
     with_unit(
         input(
             Var::P1,

@@ -1,18 +1,16 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PumpedVolume" guid="{ed2dcd36-2038-2a00-6917-b8f020be55c2}" description="Pump-fed compliant volume with a flow port: (V/E) p&apos; = Q - outflow" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PumpedVolume" guid="{53386498-e031-1655-e07c-27018135a425}" description="Pump-fed compliant volume with a flow port: (V/E) p&apos; = Q - outflow" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PumpedVolume" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
-    <Unit name="Pa">
-      <BaseUnit kg="1" m="-1" s="-2"/>
-      <DisplayUnit name="bar" factor="1e-5" offset="0"/>
+    <Unit name="1">
+      <BaseUnit/>
     </Unit>
-    <Unit name="m3/s">
-      <BaseUnit m="3" s="-1"/>
-      <DisplayUnit name="l/min" factor="6e4" offset="0"/>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+      <DisplayUnit name="ms" factor="1e3" offset="0"/>
     </Unit>
-    <Unit name="m3">
-      <BaseUnit m="3"/>
-      <DisplayUnit name="l" factor="1e3" offset="0"/>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
     </Unit>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -20,15 +18,38 @@
     </Unit>
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="mm/s" factor="1e3" offset="0"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+      <DisplayUnit name="l" factor="1e3" offset="0"/>
+    </Unit>
+    <Unit name="m3/s">
+      <BaseUnit m="3" s="-1"/>
+      <DisplayUnit name="l/min" factor="6e4" offset="0"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="bar" factor="1e-5" offset="0"/>
+    </Unit>
+    <Unit name="Pa/s">
+      <BaseUnit kg="1" m="-1" s="-3"/>
+      <DisplayUnit name="bar/s" factor="1e-5" offset="0"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
     </Unit>
     <Unit name="kg/m3">
       <BaseUnit kg="1" m="-3"/>
     </Unit>
     <Unit name="Pa.s/m3">
       <BaseUnit kg="1" m="-4" s="-1"/>
-    </Unit>
-    <Unit name="s">
-      <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>

@@ -1,18 +1,16 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="PumpedVolume" instantiationToken="{40363fef-8d22-57fa-3978-65339e71fb1a}" description="Pump-fed compliant volume with a flow port: (V/E) p&apos; = Q - outflow" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="PumpedVolume" instantiationToken="{044fca82-5e4f-a36f-d347-74259c743ed9}" description="Pump-fed compliant volume with a flow port: (V/E) p&apos; = Q - outflow" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="PumpedVolume" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false" mightReturnEarlyFromDoStep="false"/>
   <UnitDefinitions>
-    <Unit name="Pa">
-      <BaseUnit kg="1" m="-1" s="-2"/>
-      <DisplayUnit name="bar" factor="1e-5" offset="0"/>
+    <Unit name="1">
+      <BaseUnit/>
     </Unit>
-    <Unit name="m3/s">
-      <BaseUnit m="3" s="-1"/>
-      <DisplayUnit name="l/min" factor="6e4" offset="0"/>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+      <DisplayUnit name="ms" factor="1e3" offset="0"/>
     </Unit>
-    <Unit name="m3">
-      <BaseUnit m="3"/>
-      <DisplayUnit name="l" factor="1e3" offset="0"/>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
     </Unit>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -20,15 +18,38 @@
     </Unit>
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="mm/s" factor="1e3" offset="0"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+      <DisplayUnit name="l" factor="1e3" offset="0"/>
+    </Unit>
+    <Unit name="m3/s">
+      <BaseUnit m="3" s="-1"/>
+      <DisplayUnit name="l/min" factor="6e4" offset="0"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="bar" factor="1e-5" offset="0"/>
+    </Unit>
+    <Unit name="Pa/s">
+      <BaseUnit kg="1" m="-1" s="-3"/>
+      <DisplayUnit name="bar/s" factor="1e-5" offset="0"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
     </Unit>
     <Unit name="kg/m3">
       <BaseUnit kg="1" m="-3"/>
     </Unit>
     <Unit name="Pa.s/m3">
       <BaseUnit kg="1" m="-4" s="-1"/>
-    </Unit>
-    <Unit name="s">
-      <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>

@@ -1,18 +1,16 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TlmLine" guid="{dcff3610-3bbc-3ad2-e292-ec927214dac5}" description="Lossless hydraulic transmission line (TLM): delay L/a, impedance rho*a/area; ends solve p = c + Zc*q" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TlmLine" guid="{ebedc010-ac45-8e5a-b3a3-7f051233b9df}" description="Lossless hydraulic transmission line (TLM): delay L/a, impedance rho*a/area; ends solve p = c + Zc*q" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TlmLine" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
-    <Unit name="Pa">
-      <BaseUnit kg="1" m="-1" s="-2"/>
-      <DisplayUnit name="bar" factor="1e-5" offset="0"/>
+    <Unit name="1">
+      <BaseUnit/>
     </Unit>
-    <Unit name="m3/s">
-      <BaseUnit m="3" s="-1"/>
-      <DisplayUnit name="l/min" factor="6e4" offset="0"/>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+      <DisplayUnit name="ms" factor="1e3" offset="0"/>
     </Unit>
-    <Unit name="m3">
-      <BaseUnit m="3"/>
-      <DisplayUnit name="l" factor="1e3" offset="0"/>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
     </Unit>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -20,15 +18,38 @@
     </Unit>
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="mm/s" factor="1e3" offset="0"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+      <DisplayUnit name="l" factor="1e3" offset="0"/>
+    </Unit>
+    <Unit name="m3/s">
+      <BaseUnit m="3" s="-1"/>
+      <DisplayUnit name="l/min" factor="6e4" offset="0"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="bar" factor="1e-5" offset="0"/>
+    </Unit>
+    <Unit name="Pa/s">
+      <BaseUnit kg="1" m="-1" s="-3"/>
+      <DisplayUnit name="bar/s" factor="1e-5" offset="0"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
     </Unit>
     <Unit name="kg/m3">
       <BaseUnit kg="1" m="-3"/>
     </Unit>
     <Unit name="Pa.s/m3">
       <BaseUnit kg="1" m="-4" s="-1"/>
-    </Unit>
-    <Unit name="s">
-      <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -61,6 +82,12 @@
     <ScalarVariable name="initial_flow" valueReference="6" description="uniform flow from port 1 to port 2 at the start" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m3/s" start="0"/>
     </ScalarVariable>
+    <ScalarVariable name="port1_sampling" valueReference="16" description="what the end at port 1 reports: 0 = means over the step, 1 = values at the end of the step" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="port2_sampling" valueReference="17" description="what the end at port 2 reports: 0 = means over the step, 1 = values at the end of the step" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
     <ScalarVariable name="p1" valueReference="7" description="mean pressure at port 1 over the last step" causality="input" variability="continuous">
       <Real unit="Pa" start="0"/>
     </ScalarVariable>
@@ -91,18 +118,18 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies=""/>
       <Unknown index="14" dependencies=""/>
       <Unknown index="15" dependencies=""/>
       <Unknown index="16" dependencies=""/>
+      <Unknown index="17" dependencies=""/>
+      <Unknown index="18" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
       <Unknown index="14"/>
       <Unknown index="15"/>
       <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,18 +1,16 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="TlmLine" instantiationToken="{b5f3e939-7bbb-eb0b-4838-33d9d09b6cec}" description="Lossless hydraulic transmission line (TLM): delay L/a, impedance rho*a/area; ends solve p = c + Zc*q" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="TlmLine" instantiationToken="{f2b58fb8-0128-e1e4-717d-cd950b08d37c}" description="Lossless hydraulic transmission line (TLM): delay L/a, impedance rho*a/area; ends solve p = c + Zc*q" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="TlmLine" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false" mightReturnEarlyFromDoStep="false"/>
   <UnitDefinitions>
-    <Unit name="Pa">
-      <BaseUnit kg="1" m="-1" s="-2"/>
-      <DisplayUnit name="bar" factor="1e-5" offset="0"/>
+    <Unit name="1">
+      <BaseUnit/>
     </Unit>
-    <Unit name="m3/s">
-      <BaseUnit m="3" s="-1"/>
-      <DisplayUnit name="l/min" factor="6e4" offset="0"/>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+      <DisplayUnit name="ms" factor="1e3" offset="0"/>
     </Unit>
-    <Unit name="m3">
-      <BaseUnit m="3"/>
-      <DisplayUnit name="l" factor="1e3" offset="0"/>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
     </Unit>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -20,15 +18,38 @@
     </Unit>
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="mm/s" factor="1e3" offset="0"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+      <DisplayUnit name="l" factor="1e3" offset="0"/>
+    </Unit>
+    <Unit name="m3/s">
+      <BaseUnit m="3" s="-1"/>
+      <DisplayUnit name="l/min" factor="6e4" offset="0"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="bar" factor="1e-5" offset="0"/>
+    </Unit>
+    <Unit name="Pa/s">
+      <BaseUnit kg="1" m="-1" s="-3"/>
+      <DisplayUnit name="bar/s" factor="1e-5" offset="0"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
     </Unit>
     <Unit name="kg/m3">
       <BaseUnit kg="1" m="-3"/>
     </Unit>
     <Unit name="Pa.s/m3">
       <BaseUnit kg="1" m="-4" s="-1"/>
-    </Unit>
-    <Unit name="s">
-      <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -47,6 +68,8 @@
     <Float64 name="density" valueReference="4" description="fluid density (&gt; 0)" causality="parameter" variability="fixed" initial="exact" unit="kg/m3" start="1e3"/>
     <Float64 name="initial_pressure" valueReference="5" description="pressure of the line at rest at the start" causality="parameter" variability="fixed" initial="exact" unit="Pa" start="0"/>
     <Float64 name="initial_flow" valueReference="6" description="uniform flow from port 1 to port 2 at the start" causality="parameter" variability="fixed" initial="exact" unit="m3/s" start="0"/>
+    <Float64 name="port1_sampling" valueReference="16" description="what the end at port 1 reports: 0 = means over the step, 1 = values at the end of the step" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="port2_sampling" valueReference="17" description="what the end at port 2 reports: 0 = means over the step, 1 = values at the end of the step" causality="parameter" variability="fixed" initial="exact" start="0"/>
     <Float64 name="p1" valueReference="7" description="mean pressure at port 1 over the last step" causality="input" variability="continuous" unit="Pa" start="0"/>
     <Float64 name="q1" valueReference="8" description="mean flow into the line at port 1 over the last step" causality="input" variability="continuous" unit="m3/s" start="0"/>
     <Float64 name="p2" valueReference="9" description="mean pressure at port 2 over the last step" causality="input" variability="continuous" unit="Pa" start="0"/>

@@ -25,6 +25,10 @@ pub struct CircuitArgs {
     /// Relative disturbance of the equilibrium lift at the start.
     #[arg(long, default_value_t = 1e-4)]
     pub kick: f64,
+    /// Start from rest instead: the valve shut, the line at the tank pressure (as the
+    /// QuarterWave system file does).
+    #[arg(long)]
+    pub from_rest: bool,
     /// End time (s).
     #[arg(long, default_value_t = 0.3)]
     pub t_end: f64,
@@ -52,7 +56,7 @@ pub fn run(args: &CircuitArgs) -> CliResult {
         args.length,
         args.tank_pressure,
         args.steps_per_delay,
-        args.kick,
+        (!args.from_rest).then_some(args.kick),
     )
     .map_err(CliError)?;
     if args.stability {

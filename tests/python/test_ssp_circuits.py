@@ -1,0 +1,128 @@
+"""The hydraulic system files (target/fmu/*.ssp, written by fmu-build) in two engines — libcosim
+through its own SSP loader and a plain fmpy master loop (fmu-build/ssp_run.py) — against each
+other and against the native reference (`valve circuit`), and refused bad input."""
+
+import csv
+import pathlib
+import subprocess
+import sys
+import zipfile
+
+import numpy as np
+import pytest
+
+from fmu import ROOT, TARGET
+
+RUNNER = ROOT / "fmu-build" / "ssp_run.py"
+VALVE = TARGET / "release" / "valve"
+SYSTEMS = TARGET / "fmu"
+
+
+def run(ssp, engine, out, *extra):
+    return subprocess.run(
+        [sys.executable, str(RUNNER), str(ssp), "--engine", engine, "--out", str(out), *extra],
+        capture_output=True, text=True, timeout=300,
+    )
+
+
+def table(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array([[float(v) for v in r] for r in rows[1:]])
+
+
+def outputs(ssp):
+    """The output connectors of a system file (inputs are sampled before or after the exchange
+    depending on the engine; outputs are what the FMUs computed)."""
+    import xml.etree.ElementTree as ET
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription"}
+    root = ET.fromstring(zipfile.ZipFile(ssp).read("SystemStructure.ssd"))
+    return [f"{c.get('name')}.{k.get('name')}"
+            for c in root.iterfind(".//ssd:Component", ns)
+            for k in c.iterfind("ssd:Connectors/ssd:Connector", ns) if k.get("kind") == "output"]
+
+
+def both_engines(ssp, tmp_path, *extra):
+    results = {}
+    for engine in ("libcosim", "fmpy"):
+        out = tmp_path / f"{engine}.csv"
+        r = run(ssp, engine, out, *extra)
+        assert r.returncode == 0, r.stderr
+        results[engine] = table(out)
+    return results
+
+
+def agree(a, b, rtol=1e-6):
+    """Columnwise: |a − b| ≤ rtol·max|b| (relative to the column's scale)."""
+    scale = np.maximum(np.abs(b).max(axis=0), 1e-300)
+    return np.abs(a - b).max(axis=0) / scale
+
+
+@pytest.mark.parametrize("name,stop", [("QuarterWave", 0.05), ("VolumeLineTank", 0.2), ("ThesisSplit", 0.01)])
+def test_libcosim_and_the_fmpy_master_agree(name, stop, tmp_path):
+    ssp = SYSTEMS / f"{name}.ssp"
+    res = both_engines(ssp, tmp_path, "--stop", str(stop))
+    (hl, l), (hf, f) = res["libcosim"], res["fmpy"]
+    assert hl == hf and l.shape == f.shape and len(l) > 100
+    np.testing.assert_allclose(l[:, 0], f[:, 0], rtol=1e-12)
+    cols = [hl.index(c) for c in outputs(ssp)]
+    worst = agree(l[:, cols], f[:, cols])
+    print(name, dict(zip(outputs(ssp), worst)))
+    assert worst.max() <= 1e-6, dict(zip(outputs(ssp), worst))
+
+
+def test_the_engines_reproduce_the_native_quarter_wave(tmp_path):
+    ssp = SYSTEMS / "QuarterWave.ssp"
+    res = both_engines(ssp, tmp_path, "--stop", "0.05")
+    native = tmp_path / "native.csv"
+    r = subprocess.run([str(VALVE), "circuit", "--from-rest", "--t-end", "0.05", "--output", str(native)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    hn, n = table(native)
+    n = n[1:]  # the engines' first row is after the first step
+    for engine, (h, e) in res.items():
+        assert abs(len(e) - len(n)) <= 1  # the native run ends at the first point past the stop
+        rows = min(len(e), len(n))
+        e, n = e[:rows], n[:rows]
+        np.testing.assert_allclose(e[:, 0], n[:, 0], rtol=1e-12)
+        pairs = [("valve.pressure", "valve_pressure"), ("valve.valve_flow", "valve_flow"),
+                 ("valve.lift", "lift"), ("tank.q", "tank_flow")]
+        for ce, cn in pairs:
+            worst = agree(e[:, [h.index(ce)]], n[:, [hn.index(cn)]])[0]
+            assert worst <= 1e-6, f"{engine} {ce}: {worst}"
+    # Not a quiet start: the valve opens by more than its equilibrium lift (0.785 mm) and
+    # returns to the seat.
+    lift = n[:, hn.index("lift")]
+    assert lift.max() > 1e-3 and lift[len(lift) // 4:].min() < 1e-4
+
+
+def test_a_missing_connection_is_refused_and_nothing_is_written(tmp_path):
+    src = SYSTEMS / "QuarterWave.ssp"
+    spoiled = tmp_path / "spoiled.ssp"
+    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(spoiled, "w") as zout:
+        for item in zin.infolist():
+            data = zin.read(item)
+            if item.filename == "SystemStructure.ssd":
+                text = data.decode()
+                start = text.index('<ssd:Connection startElement="line" startConnector="c2"')
+                end = text.index("/>", start) + 2
+                data = (text[:start] + text[end:]).encode()
+            zout.writestr(item, data)
+    for engine in ("libcosim", "fmpy"):
+        out = tmp_path / f"{engine}.csv"
+        r = run(spoiled, engine, out)
+        assert r.returncode == 2 and "input valve.wave is not connected" in r.stderr, r.stderr
+        assert not out.exists()
+
+
+@pytest.mark.parametrize("extra,message", [
+    (["--step", "0.0012"], "too long for the line delay"),
+    (["--set", "line.length=-1"], "length"),
+])
+def test_bad_line_input_is_a_clear_error_and_nothing_is_written(extra, message, tmp_path):
+    for engine in ("libcosim", "fmpy"):
+        out = tmp_path / f"{engine}.csv"
+        r = run(SYSTEMS / "QuarterWave.ssp", engine, out, "--stop", "0.01", *extra)
+        assert r.returncode == 2, (engine, r.returncode, r.stderr)
+        assert not out.exists()
+        assert message in r.stdout + r.stderr, (engine, r.stdout, r.stderr)
