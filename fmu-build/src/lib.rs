@@ -2,3 +2,5 @@
 
 pub mod documentation;
 pub mod reference;
+pub mod ssp;
+pub mod systems;

@@ -25,10 +25,14 @@
 //!    survives random calls without panic or leak) and `fmi_si` (every adapter restores its
 //!    serialized FMU state bit for bit) cover it from then on.
 
+pub mod circuit_ends;
+pub mod pumped_volume;
 pub mod relief_valve;
 pub mod relief_valve_port;
 pub mod relief_valve_si;
 pub mod si_variables;
+pub mod tank;
+pub mod tlm_line;
 pub mod units;
 
 use crate::fmi::registry::{Adapter, adapter};
@@ -39,6 +43,10 @@ pub const ADAPTERS: &[Adapter] = &[
     adapter::<relief_valve_si::ValveSiFmu>(),
     adapter::<relief_valve_port::PortFmu<relief_valve_port::PressureDriven>>(),
     adapter::<relief_valve_port::PortFmu<relief_valve_port::Tlm>>(),
+    adapter::<tlm_line::LineFmu>(),
+    adapter::<tank::TankFmu>(),
+    adapter::<pumped_volume::PumpedVolumeFmu>(),
+    adapter::<pumped_volume::PumpedVolumeTlmFmu>(),
 ];
 
 /// The adapter of a model identifier.

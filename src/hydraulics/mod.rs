@@ -3,10 +3,21 @@
 //! circuits, pressure-driven and TLM ([`ports`]). The SI volume + valve runs as
 //! `crate::model::ReliefValve` in scaled variables; the port forms are hybrid models on the same
 //! simulator, bypass included. No equation of `crate::model` is written again here.
+//!
+//! The circuit around it (§4–5), each component in the file named after it: the lossless
+//! transmission line and the port contract of its ends ([`line`]), a tank ([`tank`]), a pump-fed
+//! volume as a line end or with a flow port ([`volume`]), the linearised valve + line and the
+//! quarter-wave instability ([`stability`]), and the components coupled in one process with a
+//! co-simulation master's exchange ([`circuit`]).
 
+pub mod circuit;
+pub mod line;
 pub mod ports;
 pub mod scaling;
 pub mod si_params;
+pub mod stability;
+pub mod tank;
+pub mod volume;
 
 pub use ports::{Inlet, PortValve, tlm_pressure};
 pub use scaling::{
