@@ -129,7 +129,12 @@ fn every_fmu_restores_its_serialized_state_bit_identically() {
         let messages = Log::default();
         let c = instantiate(adapter, &messages);
         let experiment = (adapter.description)().default_experiment;
-        let h = experiment.step_size * 20.0;
+        // Twenty default steps, so the valves reach their chatter; the line refuses any step
+        // longer than half its delay, so it runs at its own default step.
+        let h = match id {
+            "TlmLine" => experiment.step_size,
+            _ => experiment.step_size * 20.0,
+        };
         // An input that opens the port valves; the SI volume valve chatters on its own.
         let inputs: Vec<(u32, f64)> = match id {
             "ReliefValvePressure" => vec![(vr(adapter, "inlet_pressure"), 5.5e5)],
@@ -154,7 +159,7 @@ fn every_fmu_restores_its_serialized_state_bit_identically() {
         };
         let mut t = 0.0;
         for _ in 0..50 {
-            assert_eq!(step(c, t, h), OK);
+            assert_eq!(step(c, t, h), OK, "{id}: {:?}", messages);
             t += h;
         }
         let mut state: Fmi3FmuState = std::ptr::null_mut();
@@ -189,7 +194,11 @@ fn every_fmu_restores_its_serialized_state_bit_identically() {
             second.push(observe(c));
         }
         assert_eq!(first, second, "{id}");
-        assert_ne!(first[0], first[99], "{id}: the run moves");
+        // The tank's and the line's outputs follow their inputs, held constant here: after the
+        // line's delay neither moves, and the restore is checked on a run that stands still.
+        if id != "Tank" && id != "TlmLine" {
+            assert_ne!(first[0], first[99], "{id}: the run moves");
+        }
         for s in [&mut state, &mut restored] {
             assert_eq!(fmi3FreeFMUState(c, s), OK);
         }
