@@ -7,7 +7,7 @@ use super::HybridModel;
 use super::events::{self, Event, ImpactPolicy, Mode, Transition};
 use crate::model::{DomainError, LIFT, State, VELOCITY};
 use crate::solver::root::{self, Root, RootError, RootOptions};
-use crate::solver::series::MAX_TERMS;
+use crate::solver::series::{self, MAX_TERMS};
 use crate::solver::{Integrator, Method, OdeSystem, SolverError, Tolerances, poly};
 
 /// Numerical and event options of a run.
@@ -532,71 +532,54 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         if !(lift(a) > 0.0 && lift(b) <= 0.0) {
             return None;
         }
-        self.refine_impact(lift, a, b)
+        let velocity = |t: f64| integ.dense_component(VELOCITY, t);
+        refine_impact(lift, velocity, a, b)
     }
 
     /// The first impact on a Taylor step: isolated among all the lift's roots in the step.
     fn locate_impact_on_polynomial(&self) -> Option<f64> {
         let integ = &self.integrator;
         let c = integ.polynomial()?;
+        let n = c.len().min(MAX_TERMS);
+        // The lift's and the velocity's polynomials, contiguous, for the isolation and the
+        // refinement (the same Horner sums as the dense output's, so the same values).
         let mut lift = [0.0; MAX_TERMS];
-        for (l, ck) in lift.iter_mut().zip(c) {
+        let mut velocity = [0.0; MAX_TERMS];
+        for ((l, v), ck) in lift.iter_mut().zip(velocity.iter_mut()).zip(c) {
             *l = ck[LIFT];
+            *v = ck[VELOCITY];
         }
-        let t0 = integ.t_prev();
-        let (lo, hi) = poly::first_fall(&lift[..c.len()], 0.0, integ.t() - t0)?;
+        let (lift, velocity) = (&lift[..n], &velocity[..n]);
+        let (t0, t1) = (integ.t_prev(), integ.t());
+        let (lo, hi) = poly::first_fall(lift, 0.0, t1 - t0)?;
         if hi == lo {
             // Moving into the seat from the start: the impact is now.
             return Some(t0 + lo);
         }
+        let y1 = *integ.y();
+        let on_step = move |poly: &[f64], end: f64, t: f64| {
+            if t == t1 {
+                end
+            } else {
+                series::horner(poly, t - t0)
+            }
+        };
         // A step from the seat starts at a root, divided out by the isolation: the lift counts
         // as positive there (it is just after).
         let lift = |t: f64| {
-            let l = integ.dense_component(LIFT, t);
+            let l = on_step(lift, y1[LIFT], t);
             if t == t0 && l == 0.0 { 1.0 } else { l }
         };
+        let velocity = |t: f64| on_step(velocity, y1[VELOCITY], t);
         // Rounding may leave an end of the isolated bracket on the wrong side: widen it to the
         // step's ends then, which bracket the same (first) root.
-        let (a, b) = (t0 + lo, (t0 + hi).min(integ.t()));
+        let (a, b) = (t0 + lo, (t0 + hi).min(t1));
         let a = if lift(a) > 0.0 { a } else { t0 };
-        let b = if lift(b) <= 0.0 { b } else { integ.t() };
+        let b = if lift(b) <= 0.0 { b } else { t1 };
         if !(lift(a) > 0.0 && lift(b) <= 0.0) {
             return None;
         }
-        self.refine_impact(lift, a, b)
-    }
-
-    /// The impact in `[a, b]`, given the lift positive at `a` and not at `b`.
-    fn refine_impact(&self, lift: impl Fn(f64) -> f64, a: f64, b: f64) -> Option<f64> {
-        let velocity = |t: f64| self.integrator.dense_component(VELOCITY, t);
-        // Newton on the dense output, the lift's rate being the velocity, narrows the bracket
-        // in two or three evaluations; the bracketing search then closes it to adjacent doubles.
-        let (mut lo, mut hi) = (a, b);
-        let (mut t, mut g) = (b, lift(b));
-        for _ in 0..4 {
-            let next = t - g / velocity(t);
-            if !(next > lo && next < hi) {
-                break;
-            }
-            (t, g) = (next, lift(next));
-            if g > 0.0 {
-                lo = t;
-            } else {
-                hi = t;
-            }
-        }
-        // Newton approaches from one side: probe a few ulps to the other, so the bracketing
-        // search starts from a bracket that narrow rather than from the far end.
-        let probe = 4.0 * f64::EPSILON * t.abs().max(f64::MIN_POSITIVE);
-        let other = if g > 0.0 { t + probe } else { t - probe };
-        if other > lo && other < hi {
-            if lift(other) > 0.0 {
-                lo = other;
-            } else {
-                hi = other;
-            }
-        }
-        Some(crossing(lift, lo, hi)?.after)
+        refine_impact(lift, velocity, a, b)
     }
 
     /// The release in the last step, if any: the release indicator rising through zero.
@@ -709,6 +692,43 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             grid.next += 1;
         }
     }
+}
+
+/// The impact in `[a, b]`, given the lift positive at `a` and not at `b`, and its rate.
+fn refine_impact(
+    lift: impl Fn(f64) -> f64,
+    velocity: impl Fn(f64) -> f64,
+    a: f64,
+    b: f64,
+) -> Option<f64> {
+    // Newton on the dense output, the lift's rate being the velocity, narrows the bracket
+    // in two or three evaluations; the bracketing search then closes it to adjacent doubles.
+    let (mut lo, mut hi) = (a, b);
+    let (mut t, mut g) = (b, lift(b));
+    for _ in 0..4 {
+        let next = t - g / velocity(t);
+        if !(next > lo && next < hi) {
+            break;
+        }
+        (t, g) = (next, lift(next));
+        if g > 0.0 {
+            lo = t;
+        } else {
+            hi = t;
+        }
+    }
+    // Newton approaches from one side: probe a few ulps to the other, so the bracketing
+    // search starts from a bracket that narrow rather than from the far end.
+    let probe = 4.0 * f64::EPSILON * t.abs().max(f64::MIN_POSITIVE);
+    let other = if g > 0.0 { t + probe } else { t - probe };
+    if other > lo && other < hi {
+        if lift(other) > 0.0 {
+            lo = other;
+        } else {
+            hi = other;
+        }
+    }
+    Some(crossing(lift, lo, hi)?.after)
 }
 
 /// The sign change of `f` on `[a, b]`, located to adjacent doubles; `None` if there is none.

@@ -352,9 +352,13 @@ pub struct Integrator<const N: usize> {
     dense_ready: bool,
     /// Dense-output coefficients of the last accepted step (valid when `dense_ready`).
     cont: [State<N>; N_CONT],
-    /// Taylor method: the coefficients of the last accepted step, of order `order`.
-    series: taylor::Coefficients<N>,
+    /// Taylor method: two buffers of coefficients, `series[active]` those of the last accepted
+    /// step, of order `order`; the next step is expanded into the other one.
+    series: [taylor::Coefficients<N>; 2],
+    active: usize,
     order: usize,
+    /// Taylor method: Jorba–Zou's relative and absolute orders of these tolerances.
+    orders: Option<(Tolerances, [usize; 2])>,
     stats: SolverStats,
 }
 
@@ -381,8 +385,10 @@ impl<const N: usize> Integrator<N> {
             k: [State::<N>::zeros(); N_STAGES],
             dense_ready: false,
             cont: [State::<N>::zeros(); N_CONT],
-            series: [State::<N>::zeros(); series::MAX_TERMS],
+            series: [[State::<N>::zeros(); series::MAX_TERMS]; 2],
+            active: 0,
             order: 0,
+            orders: None,
             stats: SolverStats::default(),
         }
     }
@@ -687,7 +693,8 @@ impl<const N: usize> Integrator<N> {
     /// The Taylor polynomial of the last accepted step (`Method::Taylor` only, and not right
     /// after a restart): its coefficients, which read `y(t_prev + τ) = Σ c[k]·τ^k`.
     pub fn polynomial(&self) -> Option<&[State<N>]> {
-        (self.method == Method::Taylor && self.h_step != 0.0).then(|| &self.series[..=self.order])
+        (self.method == Method::Taylor && self.h_step != 0.0)
+            .then(|| &self.coefficients()[..=self.order])
     }
 
     /// Forget the last step (dense output collapses to the current point).
@@ -760,7 +767,7 @@ impl<const N: usize> Integrator<N> {
 
     fn interpolate(&self, i: usize, t: f64) -> f64 {
         if self.method == Method::Taylor {
-            return taylor::component(&self.series, self.order, i, t - self.t_prev);
+            return taylor::component(self.coefficients(), self.order, i, t - self.t_prev);
         }
         let theta = (t - self.t_prev) / self.h_step;
         let th1 = 1.0 - theta;

@@ -71,29 +71,80 @@ pub fn falls(c: &[f64], a: f64, b: f64, mut visit: impl FnMut(f64, f64) -> bool)
     if d[0] < 0.0 && !visit(a, a) {
         return;
     }
-    // Cheap exclusion first: d(x) ≥ d0 − Σ|d_k| > 0 on [0, 1].
-    if d[0] > d[1..].iter().map(|v| v.abs()).sum::<f64>() {
+    let mut to_time =
+        |lo: f64, hi: f64| visit(a + width * lo, if hi == 1.0 { b } else { a + width * hi });
+    // Cheap tests first, from the power coefficients alone, which settle most steps without
+    // the O(n²) transform: on [0, 1], |d(x) − d0| ≤ Σ_{k≥1} |d_k| and
+    // |d'(x) − d1| ≤ Σ_{k≥2} k·|d_k| (a margin covers the rounding of these sums).
+    let mut tail = 0.0;
+    let mut slope_tail = 0.0;
+    let mut end = d[0];
+    for (k, &v) in d.iter().enumerate().skip(1) {
+        tail += v.abs();
+        if k >= 2 {
+            slope_tail += k as f64 * v.abs();
+        }
+        end += v;
+    }
+    // d keeps the sign of d0 throughout: no fall after the start.
+    if d[0].abs() > (1.0 + EXCLUSION_MARGIN) * tail {
+        return;
+    }
+    // d is monotone: one crossing at most, a fall exactly when it goes from positive to not.
+    if d.len() > 1 && d[1].abs() > (1.0 + EXCLUSION_MARGIN) * slope_tail {
+        if d[0] > 0.0 && end <= 0.0 {
+            to_time(0.0, 1.0);
+        }
         return;
     }
     let bern = bernstein(d);
-    let mut to_time =
-        |lo: f64, hi: f64| visit(a + width * lo, if hi == 1.0 { b } else { a + width * hi });
     walk(&bern[..d.len()], 0.0, 1.0, 0, &mut to_time);
 }
+
+/// The relative margin by which a cheap bound must hold: far above the rounding of a sum of
+/// [`MAX_TERMS`] terms.
+const EXCLUSION_MARGIN: f64 = 1e-12;
+
+/// `1 / C(n, k)` for `n, k < MAX_TERMS`, so the Bernstein transform multiplies instead of
+/// divides. (Pascal's triangle: every entry is an exact integer far below 2⁵³.)
+const INVERSE_BINOMIALS: [[f64; MAX_TERMS]; MAX_TERMS] = {
+    let mut c = [[0.0; MAX_TERMS]; MAX_TERMS];
+    let mut n = 0;
+    while n < MAX_TERMS {
+        c[n][0] = 1.0;
+        let mut k = 1;
+        while k <= n {
+            c[n][k] = c[n - 1][k - 1] + if k < n { c[n - 1][k] } else { 0.0 };
+            k += 1;
+        }
+        n += 1;
+    }
+    let mut inv = [[0.0; MAX_TERMS]; MAX_TERMS];
+    let mut n = 0;
+    while n < MAX_TERMS {
+        let mut k = 0;
+        while k <= n {
+            inv[n][k] = 1.0 / c[n][k];
+            k += 1;
+        }
+        n += 1;
+    }
+    inv
+};
 
 /// Bernstein coefficients on `[0, 1]` of `Σ d[k]·x^k`: `b_i = Σ_{k≤i} C(i,k)·d[k]/C(n,k)`, the
 /// binomial transform of `d[k]/C(n,k)` (done as `n` passes of neighbour sums, no division).
 fn bernstein(d: &[f64]) -> [f64; MAX_TERMS] {
-    let n = d.len() - 1;
+    let n = (d.len().max(1) - 1).min(MAX_TERMS - 1);
     let mut b = [0.0; MAX_TERMS];
-    let mut binom = 1.0;
-    for (k, (bk, dk)) in b.iter_mut().zip(d).enumerate() {
-        *bk = dk / binom;
-        binom = binom * (n - k) as f64 / (k + 1) as f64;
+    for ((bk, dk), inv) in b.iter_mut().zip(d).zip(&INVERSE_BINOMIALS[n]) {
+        *bk = dk * inv;
     }
     for j in 0..n {
-        for i in (j + 1..=n).rev() {
-            b[i] += b[i - 1];
+        // b[i] += b[i − 1] for i = n down to j + 1, as one pass over the pairs.
+        let part = &mut b[j..=n];
+        for i in (1..part.len()).rev() {
+            part[i] += part[i - 1];
         }
     }
     b
@@ -297,6 +348,28 @@ mod tests {
             false
         });
         assert_eq!(count, 1);
+    }
+
+    #[test]
+    fn the_cheap_tests_agree_with_the_subdivision() {
+        // Negative throughout (|d0| dominates): only the start is reported.
+        let mut seen = Vec::new();
+        falls(&[-1.0, 0.3, -0.2, 0.4], 0.0, 1.0, |lo, hi| {
+            seen.push((lo, hi));
+            true
+        });
+        assert_eq!(seen, vec![(0.0, 0.0)]);
+        // Monotone (|d1| dominates the slope's other terms) with one fall: the whole interval,
+        // which holds the root; the same polynomial rising has none.
+        let c = [0.5, -1.0, 0.1, -0.05];
+        let (lo, hi) = first_fall(&c, 0.0, 1.0).unwrap();
+        assert_eq!((lo, hi), (0.0, 1.0));
+        assert!(horner(&c, lo) > 0.0 && horner(&c, hi) <= 0.0);
+        assert_eq!(first_fall(&[0.5, 1.0, 0.1, -0.05], 0.0, 1.0), None);
+        // Not monotone (a dip and a rise): the subdivision finds the one fall at 0.3.
+        let c = from_roots(1.0, &[0.3, 0.7]);
+        let (lo, hi) = first_fall(&c, 0.0, 1.0).unwrap();
+        assert!(lo <= 0.3 && (0.3..0.7).contains(&hi), "[{lo}, {hi}]");
     }
 
     #[test]

@@ -98,7 +98,7 @@ impl<const N: usize> From<Integrator<N>> for Snapshot {
             k: bits_all(&s.k),
             dense_ready: s.dense_ready,
             cont: bits_all(&s.cont),
-            series: bits_all(&s.series),
+            series: bits_all(s.coefficients()),
             order: s.order,
             stats: s.stats,
         }
@@ -142,7 +142,12 @@ impl<const N: usize> TryFrom<Snapshot> for Integrator<N> {
             k: states::<N, N_STAGES>("k", &s.k)?,
             dense_ready: s.dense_ready,
             cont: states::<N, N_CONT>("cont", &s.cont)?,
-            series: states::<N, MAX_TERMS>("series", &s.series)?,
+            series: [
+                states::<N, MAX_TERMS>("series", &s.series)?,
+                [State::<N>::zeros(); MAX_TERMS],
+            ],
+            active: 0,
+            orders: None,
             order: if s.order < MAX_TERMS {
                 s.order
             } else {

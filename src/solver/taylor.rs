@@ -29,25 +29,47 @@ pub(super) fn order<const N: usize>(tol: &Tolerances, y: &State<N>) -> usize {
     (p as usize).clamp(2, MAX_TERMS - 1)
 }
 
+/// The error scale `atol·w_i + rtol·|y_i|` of each component at the step's start.
+fn error_scale<const N: usize>(c: &Coefficients<N>, tol: &Tolerances, w: &State<N>) -> State<N> {
+    State::<N>::from_fn(|i, _| tol.atol * w[i] + tol.rtol * c[0][i].abs())
+}
+
+/// Whether the term `c[k]·h^k` (given `hk = h^k`) is within the error scale of every
+/// component (`|c[k]_i|·h^k ≤ scale_i`, false for NaN).
+#[inline]
+fn term_within<const N: usize>(c: &Coefficients<N>, k: usize, hk: f64, scale: &State<N>) -> bool {
+    (0..N).all(|i| c[k][i].abs() * hk <= scale[i])
+}
+
 /// Jorba–Zou's step size: the largest `h` with `|c[p−1]|·h^(p−1)` and `|c[p]|·h^p` both within
 /// the error scale `atol·w_i + rtol·|y_i|` of every component (their first control, taken per
 /// component). Infinite when both coefficients vanish (a polynomial solution).
-pub(super) fn step_size<const N: usize>(
-    c: &Coefficients<N>,
-    p: usize,
-    tol: &Tolerances,
-    w: &State<N>,
-) -> f64 {
+pub(super) fn step_size<const N: usize>(c: &Coefficients<N>, p: usize, scale: &State<N>) -> f64 {
     let mut r_last = 0.0f64;
     let mut r_prev = 0.0f64;
     for i in 0..N {
-        let scale = tol.atol * w[i] + tol.rtol * c[0][i].abs();
-        r_last = r_last.max(ratio(c[p][i].abs(), scale));
-        r_prev = r_prev.max(ratio(c[p - 1][i].abs(), scale));
+        r_last = r_last.max(ratio(c[p][i].abs(), scale[i]));
+        r_prev = r_prev.max(ratio(c[p - 1][i].abs(), scale[i]));
     }
     let h_last = r_last.powf(-1.0 / p as f64);
     let h_prev = r_prev.powf(-1.0 / (p - 1) as f64);
     h_last.min(h_prev)
+}
+
+/// [`step_size`] capped at `cap`: the cap itself when its last two terms are within the
+/// error scale (then Jorba–Zou's step is at least as long), found without the two powers.
+fn capped_step_size<const N: usize>(
+    c: &Coefficients<N>,
+    p: usize,
+    scale: &State<N>,
+    cap: f64,
+) -> f64 {
+    let h_prev = cap.powi(p as i32 - 1);
+    if term_within(c, p - 1, h_prev, scale) && term_within(c, p, h_prev * cap, scale) {
+        cap
+    } else {
+        step_size(c, p, scale).min(cap)
+    }
 }
 
 /// The lowest order `q ≤ p` whose last two terms at the step `h` are within the error scale, as
@@ -58,18 +80,17 @@ pub(super) fn sufficient_order<const N: usize>(
     c: &Coefficients<N>,
     p: usize,
     h: f64,
-    tol: &Tolerances,
-    w: &State<N>,
+    scale: &State<N>,
 ) -> usize {
-    let scale = State::<N>::from_fn(|i, _| tol.atol * w[i] + tol.rtol * c[0][i].abs());
-    let within = |k: usize, hk: f64| (0..N).all(|i| ratio(c[k][i].abs() * hk, scale[i]) <= 1.0);
     let mut h_prev = h;
+    let mut prev_within = term_within(c, 1, h_prev, scale);
     for q in 2..p {
         let h_q = h_prev * h;
-        if within(q - 1, h_prev) && within(q, h_q) {
+        let within = term_within(c, q, h_q, scale);
+        if prev_within && within {
             return q;
         }
-        h_prev = h_q;
+        (h_prev, prev_within) = (h_q, within);
     }
     p
 }
@@ -100,6 +121,31 @@ pub(super) fn value_and_derivative<const N: usize>(
 }
 
 impl<const N: usize> Integrator<N> {
+    /// The coefficients of the last accepted step (the active one of the two buffers).
+    pub(super) fn coefficients(&self) -> &Coefficients<N> {
+        &self.series[self.active]
+    }
+
+    /// [`order`] at the current state, from the two orders the tolerances give (relative and
+    /// absolute), computed once per tolerances.
+    fn jorba_zou_order(&mut self) -> usize {
+        let tol = self.tol;
+        let orders = match self.orders {
+            Some((of, orders)) if of == tol => orders,
+            _ => {
+                let relative = order(&tol, &State::<N>::repeat(f64::INFINITY));
+                let absolute = order(&tol, &State::<N>::zeros());
+                self.orders = Some((tol, [relative, absolute]));
+                [relative, absolute]
+            }
+        };
+        if tol.rtol * self.y.amax() <= tol.atol {
+            orders[1]
+        } else {
+            orders[0]
+        }
+    }
+
     /// One Taylor step from `(t, y)`: of length `fixed` if given, else Jorba–Zou's step, capped
     /// by a [`Integrator::limit_next_step`] and clipped to land on `t_max` as the Runge–Kutta
     /// steps are. There is no error estimate to fail, so no step is rejected; on error the
@@ -120,27 +166,31 @@ impl<const N: usize> Integrator<N> {
         } else {
             None
         };
-        let p_full = order(&self.tol, &self.y);
+        let p_full = self.jorba_zou_order();
         let p = match cap {
             Some(_) if self.order >= 2 => p_full.min(self.order + 2),
             _ => p_full,
         };
-        let mut c: Coefficients<N> = [State::<N>::zeros(); MAX_TERMS];
+        // Into the spare buffer: on error the last step's polynomial stays as it was.
+        let spare = 1 - self.active;
+        let c = &mut self.series[spare];
         c[0] = self.y;
         if !sys.series(self.t, &mut c[..=p]) {
             return Err(SolverError::NoSeries);
         }
         self.stats.evaluations += 1;
+        let c = &self.series[spare];
         if !c[..=p].iter().all(all_finite) {
             return Err(SolverError::NonFinite { t: self.t });
         }
+        let scale = error_scale(c, &self.tol, &self.w);
         let (h, t_new) = match fixed {
             Some(h) => (h, self.t + h),
             None => {
-                let mut h = step_size(&c, p, &self.tol, &self.w).min(H_MAX);
-                if let Some(cap) = cap {
-                    h = h.min(cap);
-                }
+                let h = match cap {
+                    Some(cap) => capped_step_size(c, p, &scale, cap.min(H_MAX)),
+                    None => step_size(c, p, &scale).min(H_MAX),
+                };
                 if h.is_nan() || h < min_step(self.t) {
                     return Err(SolverError::StepSizeUnderflow { t: self.t, h });
                 }
@@ -159,11 +209,11 @@ impl<const N: usize> Integrator<N> {
             });
         }
         let p = if cap.is_some() {
-            sufficient_order(&c, p, h, &self.tol, &self.w)
+            sufficient_order(c, p, h, &scale)
         } else {
             p
         };
-        let (y_new, dy_new) = value_and_derivative(&c, p, h);
+        let (y_new, dy_new) = value_and_derivative(c, p, h);
         if !t_new.is_finite() || !all_finite(&y_new) || !all_finite(&dy_new) {
             return Err(SolverError::NonFinite { t: self.t });
         }
@@ -176,7 +226,7 @@ impl<const N: usize> Integrator<N> {
         self.dy_valid = true;
         self.y_end = y_new;
         self.h_step = h;
-        self.series = c;
+        self.active = spare;
         self.order = p;
         self.dense_ready = true;
         self.stats.steps += 1;
