@@ -22,16 +22,19 @@ pub fn valve_flow(y: &State<3>) -> f64 {
 // `k = 0` it is the field itself, and `flight_series` expands it order by order.
 
 /// Coefficient `k` of the acceleration `a = −κ·y2 − (y1 + δ) + y3`.
+#[inline]
 pub fn acceleration_term(p: &ValveParams, y_k: &State<3>, k: usize) -> f64 {
     -p.kappa * y_k[1] - (y_k[0] + series::constant(p.delta, k)) + y_k[2]
 }
 
 /// Coefficient `k` of the pressure rate `β·(q − flow)`, given coefficient `k` of the flow.
+#[inline]
 pub fn pressure_rate_term(p: &ValveParams, flow_k: f64, k: usize) -> f64 {
     p.beta * (series::constant(p.q, k) - flow_k)
 }
 
 /// Coefficient `k` of the flight field `(y2, a, β·(q − flow))`.
+#[inline]
 fn field_term(p: &ValveParams, y_k: &State<3>, flow_k: f64, k: usize) -> State<3> {
     State::<3>::new(
         y_k[1],
@@ -61,15 +64,21 @@ pub fn flight_field(p: &ValveParams, y: &State<3>) -> State<3> {
 /// coefficients (the root has no expansion there), which the integrator refuses.
 pub fn flight_series(p: &ValveParams, c: &mut [State<3>]) {
     let n = c.len().min(MAX_TERMS);
+    if n < 2 {
+        return;
+    }
     let mut lift = [0.0; MAX_TERMS];
-    let mut pressure = [0.0; MAX_TERMS];
     let mut root = [0.0; MAX_TERMS];
-    for k in 0..n.saturating_sub(1) {
-        lift[k] = c[k][0];
-        pressure[k] = c[k][2];
-        root[k] = series::sqrt(&root, &pressure, k);
+    root[0] = c[0][2].sqrt();
+    let inverse_twice_root = 0.5 / root[0];
+    for k in 0..n - 1 {
+        let y_k = c[k];
+        lift[k] = y_k[0];
+        if k > 0 {
+            root[k] = series::sqrt_term(&root, y_k[2], k, inverse_twice_root);
+        }
         let flow_k = series::product(&lift, &root, k);
-        c[k + 1] = field_term(p, &c[k], flow_k, k) * series::reciprocal(k);
+        c[k + 1] = field_term(p, &y_k, flow_k, k) * series::reciprocal(k);
     }
 }
 

@@ -7,7 +7,7 @@ use super::HybridModel;
 use super::events::{self, Event, ImpactPolicy, Mode, Transition};
 use crate::model::{DomainError, LIFT, State, VELOCITY};
 use crate::solver::root::{self, Root, RootError, RootOptions};
-use crate::solver::series::{self, MAX_TERMS};
+use crate::solver::series::MAX_TERMS;
 use crate::solver::{Integrator, Method, OdeSystem, SolverError, Tolerances, poly};
 
 /// Numerical and event options of a run.
@@ -532,8 +532,8 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         if !(lift(a) > 0.0 && lift(b) <= 0.0) {
             return None;
         }
-        let velocity = |t: f64| integ.dense_component(VELOCITY, t);
-        refine_impact(lift, velocity, a, b)
+        let lift_and_rate = |t: f64| (lift(t), integ.dense_component(VELOCITY, t));
+        refine_impact(lift_and_rate, (a, lift(a)), (b, lift(b)), b)
     }
 
     /// The first impact on a Taylor step: isolated among all the lift's roots in the step.
@@ -557,29 +557,42 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             return Some(t0 + lo);
         }
         let y1 = *integ.y();
-        let on_step = move |poly: &[f64], end: f64, t: f64| {
-            if t == t1 {
-                end
-            } else {
-                series::horner(poly, t - t0)
-            }
-        };
         // A step from the seat starts at a root, divided out by the isolation: the lift counts
         // as positive there (it is just after).
-        let lift = |t: f64| {
-            let l = on_step(lift, y1[LIFT], t);
-            if t == t0 && l == 0.0 { 1.0 } else { l }
+        let lift_and_rate = |t: f64| {
+            if t == t1 {
+                return (y1[LIFT], y1[VELOCITY]);
+            }
+            let tau = t - t0;
+            let (mut l, mut v) = (0.0, 0.0);
+            for (&lk, &vk) in lift.iter().zip(velocity).rev() {
+                l = l * tau + lk;
+                v = v * tau + vk;
+            }
+            (if t == t0 && l == 0.0 { 1.0 } else { l }, v)
         };
-        let velocity = |t: f64| on_step(velocity, y1[VELOCITY], t);
+        let lift_at = |t: f64| lift_and_rate(t).0;
         // Rounding may leave an end of the isolated bracket on the wrong side: widen it to the
         // step's ends then, which bracket the same (first) root.
         let (a, b) = (t0 + lo, (t0 + hi).min(t1));
-        let a = if lift(a) > 0.0 { a } else { t0 };
-        let b = if lift(b) <= 0.0 { b } else { t1 };
-        if !(lift(a) > 0.0 && lift(b) <= 0.0) {
+        let (a, lift_a) = match lift_at(a) {
+            l if l > 0.0 => (a, l),
+            _ => (t0, lift_at(t0)),
+        };
+        let (b, lift_b) = match lift_at(b) {
+            l if l <= 0.0 => (b, l),
+            _ => (t1, lift_at(t1)),
+        };
+        if !(lift_a > 0.0 && lift_b <= 0.0) {
             return None;
         }
-        refine_impact(lift, velocity, a, b)
+        // Newton starts where the flight's parabola meets the seat, for a flight from it.
+        let start = if lift[0] == 0.0 && n > 2 {
+            t0 - lift[1] / lift[2]
+        } else {
+            b
+        };
+        refine_impact(lift_and_rate, (a, lift_a), (b, lift_b), start)
     }
 
     /// The release in the last step, if any: the release indicator rising through zero.
@@ -694,41 +707,58 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
     }
 }
 
-/// The impact in `[a, b]`, given the lift positive at `a` and not at `b`, and its rate.
+/// The impact in `[a, b]`, given the lift positive at `a` and not at `b` (with those values),
+/// the lift and its rate at any time, and where Newton starts (`b` unless inside).
 fn refine_impact(
-    lift: impl Fn(f64) -> f64,
-    velocity: impl Fn(f64) -> f64,
-    a: f64,
-    b: f64,
+    lift_and_rate: impl Fn(f64) -> (f64, f64),
+    (a, lift_a): (f64, f64),
+    (b, lift_b): (f64, f64),
+    start: f64,
 ) -> Option<f64> {
+    let lift = |t: f64| lift_and_rate(t).0;
     // Newton on the dense output, the lift's rate being the velocity, narrows the bracket
     // in two or three evaluations; the bracketing search then closes it to adjacent doubles.
-    let (mut lo, mut hi) = (a, b);
-    let (mut t, mut g) = (b, lift(b));
-    for _ in 0..4 {
-        let next = t - g / velocity(t);
+    let (mut lo, mut f_lo, mut hi, mut f_hi) = (a, lift_a, b, lift_b);
+    let (mut t, (mut g, mut rate)) = if start > a && start < b {
+        (start, lift_and_rate(start))
+    } else {
+        (b, (lift_b, lift_and_rate(b).1))
+    };
+    for i in 0..5 {
+        if i > 0 || t != b {
+            if g > 0.0 {
+                (lo, f_lo) = (t, g);
+            } else {
+                (hi, f_hi) = (t, g);
+            }
+        }
+        if i == 4 {
+            break;
+        }
+        let next = t - g / rate;
         if !(next > lo && next < hi) {
             break;
         }
-        (t, g) = (next, lift(next));
-        if g > 0.0 {
-            lo = t;
-        } else {
-            hi = t;
-        }
+        t = next;
+        (g, rate) = lift_and_rate(next);
     }
     // Newton approaches from one side: probe a few ulps to the other, so the bracketing
     // search starts from a bracket that narrow rather than from the far end.
     let probe = 4.0 * f64::EPSILON * t.abs().max(f64::MIN_POSITIVE);
     let other = if g > 0.0 { t + probe } else { t - probe };
     if other > lo && other < hi {
-        if lift(other) > 0.0 {
-            lo = other;
+        let f_other = lift(other);
+        if f_other > 0.0 {
+            (lo, f_lo) = (other, f_other);
         } else {
-            hi = other;
+            (hi, f_hi) = (other, f_other);
         }
     }
-    Some(crossing(lift, lo, hi)?.after)
+    let found = root::find_root(lift, lo, hi, f_lo, f_hi, RootOptions::default());
+    match found {
+        Ok(found) | Err(RootError::MaxIterations { best: found }) => Some(found.after),
+        Err(_) => None,
+    }
 }
 
 /// The sign change of `f` on `[a, b]`, located to adjacent doubles; `None` if there is none.

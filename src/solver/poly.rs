@@ -59,34 +59,34 @@ pub fn falls(c: &[f64], a: f64, b: f64, mut visit: impl FnMut(f64, f64) -> bool)
         *v *= scale;
         scale *= width;
     }
-    if !d[..n].iter().all(|v| v.is_finite()) {
-        return;
-    }
     // A root exactly at x = 0 (the lift right after an impact): divide it out; the quotient
     // has the sign of d on (0, 1].
     let Some(lead) = d[..n].iter().position(|&v| v != 0.0) else {
         return;
     };
     let d = &d[lead..n];
-    if d[0] < 0.0 && !visit(a, a) {
-        return;
-    }
-    let mut to_time =
-        |lo: f64, hi: f64| visit(a + width * lo, if hi == 1.0 { b } else { a + width * hi });
-    // Cheap tests first, from the power coefficients alone, which settle most steps without
-    // the O(n²) transform: on [0, 1], |d(x) − d0| ≤ Σ_{k≥1} |d_k| and
-    // |d'(x) − d1| ≤ Σ_{k≥2} k·|d_k| (a margin covers the rounding of these sums).
+    // One pass for the cheap tests, which settle most steps without the O(n²) transform:
+    // on [0, 1], |d(x) − d0| ≤ Σ_{k≥1} |d_k| and |d'(x) − d1| ≤ Σ_{k≥2} k·|d_k|; and d(1).
     let mut tail = 0.0;
     let mut slope_tail = 0.0;
     let mut end = d[0];
     for (k, &v) in d.iter().enumerate().skip(1) {
         tail += v.abs();
-        if k >= 2 {
-            slope_tail += k as f64 * v.abs();
-        }
+        slope_tail += (k - 1) as f64 * v.abs();
         end += v;
     }
-    // d keeps the sign of d0 throughout: no fall after the start.
+    // Σ (k−1)|d_k| + Σ |d_k| over k ≥ 2 is Σ k|d_k| there.
+    let slope_tail = slope_tail + (tail - d.get(1).map_or(0.0, |v| v.abs()));
+    if !(d[0].abs() + tail + slope_tail).is_finite() {
+        return;
+    }
+    let mut to_time =
+        |lo: f64, hi: f64| visit(a + width * lo, if hi == 1.0 { b } else { a + width * hi });
+    if d[0] < 0.0 && !to_time(0.0, 0.0) {
+        return;
+    }
+    // d keeps the sign of d0 throughout (a margin covers the rounding of the sums): no fall
+    // after the start.
     if d[0].abs() > (1.0 + EXCLUSION_MARGIN) * tail {
         return;
     }

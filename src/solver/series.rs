@@ -26,6 +26,12 @@ pub fn sqrt(s: &[f64], x: &[f64], k: usize) -> f64 {
     if k == 0 {
         return x[0].sqrt();
     }
+    sqrt_term(s, x[k], k, 0.5 / s[0])
+}
+
+/// [`sqrt`] for `k ≥ 1`, given `x[k]` and `1 / (2·s[0])` (the same for every order).
+#[inline]
+pub fn sqrt_term(s: &[f64], x_k: f64, k: usize, inverse_twice_s0: f64) -> f64 {
     // The sum is symmetric: pair j with k − j and count the middle term once.
     let half = (k - 1) / 2;
     let mut acc = 2.0
@@ -36,7 +42,7 @@ pub fn sqrt(s: &[f64], x: &[f64], k: usize) -> f64 {
     if k.is_multiple_of(2) {
         acc += s[k / 2] * s[k / 2];
     }
-    (x[k] - acc) / (2.0 * s[0])
+    (x_k - acc) * inverse_twice_s0
 }
 
 /// Coefficient `k` of a constant: the constant at order 0, zero above. A field written with it
