@@ -74,10 +74,14 @@ pub fn flight_series(p: &ValveParams, c: &mut [State<3>]) {
     for k in 0..n - 1 {
         let y_k = c[k];
         lift[k] = y_k[0];
-        if k > 0 {
-            root[k] = series::sqrt_term(&root, y_k[2], k, inverse_twice_root);
-        }
-        let flow_k = series::product(&lift, &root, k);
+        let flow_k = if k == 0 {
+            lift[0] * root[0]
+        } else {
+            let (root_k, flow_k) =
+                series::sqrt_and_product(&root, &lift, y_k[2], k, inverse_twice_root);
+            root[k] = root_k;
+            flow_k
+        };
         c[k + 1] = field_term(p, &y_k, flow_k, k) * series::reciprocal(k);
     }
 }

@@ -26,23 +26,27 @@ pub fn sqrt(s: &[f64], x: &[f64], k: usize) -> f64 {
     if k == 0 {
         return x[0].sqrt();
     }
-    sqrt_term(s, x[k], k, 0.5 / s[0])
+    sqrt_and_product(s, s, x[k], k, 0.5 / s[0]).0
 }
 
-/// [`sqrt`] for `k ≥ 1`, given `x[k]` and `1 / (2·s[0])` (the same for every order).
+/// Coefficient `k ≥ 1` of `s = √x` ([`sqrt`], given `x[k]` and `1 / (2·s[0])`) and of the
+/// product `a·s` ([`product`], given `a[0..=k]`), in one pass over the lower coefficients.
 #[inline]
-pub fn sqrt_term(s: &[f64], x_k: f64, k: usize, inverse_twice_s0: f64) -> f64 {
-    // The sum is symmetric: pair j with k − j and count the middle term once.
-    let half = (k - 1) / 2;
-    let mut acc = 2.0
-        * s[1..=half]
-            .iter()
-            .zip(s[k - half..k].iter().rev())
-            .fold(0.0, |a, (u, v)| a + u * v);
-    if k.is_multiple_of(2) {
-        acc += s[k / 2] * s[k / 2];
+pub fn sqrt_and_product(
+    s: &[f64],
+    a: &[f64],
+    x_k: f64,
+    k: usize,
+    inverse_twice_s0: f64,
+) -> (f64, f64) {
+    let (inner, a) = (&s[1..k], &a[..=k]);
+    let (mut square, mut times) = (0.0, 0.0);
+    for ((&sj, &aj), &s_kj) in inner.iter().zip(&a[1..k]).zip(inner.iter().rev()) {
+        square += sj * s_kj;
+        times += aj * s_kj;
     }
-    (x_k - acc) * inverse_twice_s0
+    let s_k = (x_k - square) * inverse_twice_s0;
+    (s_k, a[0] * s_k + times + a[k] * s[0])
 }
 
 /// Coefficient `k` of a constant: the constant at order 0, zero above. A field written with it
