@@ -67,24 +67,17 @@ pub fn falls(c: &[f64], a: f64, b: f64, mut visit: impl FnMut(f64, f64) -> bool)
     let d = &d[lead..n];
     // One pass for the cheap tests, which settle most steps without the O(n²) transform:
     // on [0, 1], |d(x) − d0| ≤ Σ_{k≥1} |d_k| and |d'(x) − d1| ≤ Σ_{k≥2} k·|d_k|; and d(1).
-    // Also |d''(x) − 2·d2| ≤ Σ_{k≥3} k·(k−1)·|d_k|.
     let mut tail = 0.0;
     let mut slope_tail = 0.0;
-    let mut curvature_tail = 0.0;
     let mut end = d[0];
     for (k, &v) in d.iter().enumerate().skip(1) {
-        let size = v.abs();
-        tail += size;
-        slope_tail += (k - 1) as f64 * size;
-        curvature_tail += ((k - 1) * k.saturating_sub(2)) as f64 * size;
+        tail += v.abs();
+        slope_tail += (k - 1) as f64 * v.abs();
         end += v;
     }
-    let at = |k: usize| d.get(k).map_or(0.0, |v| v.abs());
-    // Σ (k−1)|d_k| + Σ |d_k| over k ≥ 2 is Σ k|d_k| there; likewise
-    // Σ (k−1)(k−2)|d_k| + 2·Σ (k−1)|d_k| over k ≥ 3 is Σ k(k−1)|d_k| there.
-    let curvature_tail = curvature_tail + 2.0 * (slope_tail - at(2));
-    let slope_tail = slope_tail + (tail - at(1));
-    if !(d[0].abs() + tail + slope_tail + curvature_tail).is_finite() {
+    // Σ (k−1)|d_k| + Σ |d_k| over k ≥ 2 is Σ k|d_k| there.
+    let slope_tail = slope_tail + (tail - d.get(1).map_or(0.0, |v| v.abs()));
+    if !(d[0].abs() + tail + slope_tail).is_finite() {
         return;
     }
     let mut to_time =
@@ -106,7 +99,17 @@ pub fn falls(c: &[f64], a: f64, b: f64, mut visit: impl FnMut(f64, f64) -> bool)
     }
     // d is concave and starts positive (a flight decelerating towards the seat): where it is
     // positive is one interval from 0, so one fall at most, exactly when d(1) is not positive.
-    if d[0] > 0.0 && d.len() > 2 && -2.0 * d[2] > (1.0 + EXCLUSION_MARGIN) * curvature_tail {
+    // (|d''(x) − 2·d2| ≤ Σ_{k≥3} k·(k−1)·|d_k|, summed only when the tests above failed.)
+    let concave = || {
+        let curvature_tail: f64 = d
+            .iter()
+            .enumerate()
+            .skip(3)
+            .map(|(k, v)| (k * (k - 1)) as f64 * v.abs())
+            .sum();
+        -2.0 * d[2] > (1.0 + EXCLUSION_MARGIN) * curvature_tail
+    };
+    if d[0] > 0.0 && d.len() > 2 && concave() {
         if end <= 0.0 {
             to_time(0.0, 1.0);
         }
