@@ -7,7 +7,7 @@ use super::HybridModel;
 use super::events::{self, Event, ImpactPolicy, Mode, Transition};
 use crate::model::{DomainError, LIFT, State, VELOCITY};
 use crate::solver::root::{self, Root, RootError, RootOptions};
-use crate::solver::series::MAX_TERMS;
+use crate::solver::series::{self, MAX_TERMS};
 use crate::solver::{Integrator, Method, OdeSystem, SolverError, Tolerances, poly};
 
 /// Numerical and event options of a run.
@@ -533,7 +533,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             return None;
         }
         let lift_and_rate = |t: f64| (lift(t), integ.dense_component(VELOCITY, t));
-        refine_impact(lift_and_rate, (a, lift(a)), (b, lift(b)), b)
+        refine_impact(lift, lift_and_rate, (a, lift(a)), (b, lift(b)), b)
     }
 
     /// The first impact on a Taylor step: isolated among all the lift's roots in the step.
@@ -571,7 +571,13 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             }
             (if t == t0 && l == 0.0 { 1.0 } else { l }, v)
         };
-        let lift_at = |t: f64| lift_and_rate(t).0;
+        let lift_at = |t: f64| {
+            if t == t1 {
+                return y1[LIFT];
+            }
+            let l = series::horner(lift, t - t0);
+            if t == t0 && l == 0.0 { 1.0 } else { l }
+        };
         // Rounding may leave an end of the isolated bracket on the wrong side: widen it to the
         // step's ends then, which bracket the same (first) root.
         let (a, b) = (t0 + lo, (t0 + hi).min(t1));
@@ -592,7 +598,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         } else {
             b
         };
-        refine_impact(lift_and_rate, (a, lift_a), (b, lift_b), start)
+        refine_impact(lift_at, lift_and_rate, (a, lift_a), (b, lift_b), start)
     }
 
     /// The release in the last step, if any: the release indicator rising through zero.
@@ -708,14 +714,14 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
 }
 
 /// The impact in `[a, b]`, given the lift positive at `a` and not at `b` (with those values),
-/// the lift and its rate at any time, and where Newton starts (`b` unless inside).
+/// the lift alone and with its rate at any time, and where Newton starts (`b` unless inside).
 fn refine_impact(
+    lift: impl Fn(f64) -> f64,
     lift_and_rate: impl Fn(f64) -> (f64, f64),
     (a, lift_a): (f64, f64),
     (b, lift_b): (f64, f64),
     start: f64,
 ) -> Option<f64> {
-    let lift = |t: f64| lift_and_rate(t).0;
     // Newton on the dense output, the lift's rate being the velocity, narrows the bracket
     // in two or three evaluations; the bracketing search then closes it to adjacent doubles.
     let (mut lo, mut f_lo, mut hi, mut f_hi) = (a, lift_a, b, lift_b);
