@@ -396,6 +396,49 @@ mod tests {
         assert!(lo <= 0.3 && (0.3..0.7).contains(&hi), "[{lo}, {hi}]");
     }
 
+    /// Random polynomials: every fall on a fine grid is reported in a bracket of its own, and
+    /// nothing else, whichever test (cheap bound or subdivision) settles the step.
+    #[test]
+    fn falls_agree_with_a_fine_grid_on_random_polynomials() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut uniform = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..400 {
+            // Coefficients decaying like a Taylor step's, some cases with large low terms.
+            let n = 3 + case % 10;
+            let decay: f64 = [0.3, 0.6, 0.9, 1.5][case % 4];
+            let c: Vec<f64> = (0..n)
+                .map(|k| (2.0 * uniform() - 1.0) * decay.powi(k as i32))
+                .collect();
+            let grid = 20_000;
+            let value = |i: usize| horner(&c, i as f64 / grid as f64);
+            let mut expected = Vec::new();
+            for i in 1..=grid {
+                if value(i - 1) > 0.0 && value(i) <= 0.0 {
+                    expected.push(i as f64 / grid as f64);
+                }
+            }
+            let mut seen = Vec::new();
+            falls(&c, 0.0, 1.0, |lo, hi| {
+                seen.push((lo, hi));
+                true
+            });
+            let seen: Vec<_> = seen.into_iter().filter(|&(lo, hi)| hi > lo).collect();
+            assert_eq!(seen.len(), expected.len(), "case {case}: {c:?} {seen:?}");
+            for ((lo, hi), x) in seen.iter().zip(&expected) {
+                let step = 1.0 / grid as f64;
+                assert!(
+                    *lo <= *x && x - step <= *hi,
+                    "case {case}: [{lo}, {hi}] vs {x}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn a_double_root_is_a_touch_not_a_fall() {
         // (τ − 0.5)²: touches zero at 0.5 without crossing.
