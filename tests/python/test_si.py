@@ -19,6 +19,8 @@ FMUS = TARGET / "fmu"
 SI = FMUS / "ReliefValveSI.fmu"
 ALL = sorted(FMUS.glob("*.fmu"))
 SI_FMUS = [p for p in ALL if p.name.startswith(("ReliefValveSI", "ReliefValvePressure", "ReliefValveTLM"))]
+# Every valve FMU, the thesis one included (the line, tank and volumes have no plug, so no mode).
+VALVES = [p for p in ALL if p.name.startswith("ReliefValve")]
 EVENT = re.compile(r"^(impact|bypass|settle|release) at t = (\S+):")
 
 # The thesis point and the physical quantities that fix the scales (hydraulics.md §2).
@@ -130,7 +132,7 @@ def test_every_real_has_a_defined_unit_and_the_display_units_exist(path):
             assert v.causality == "calculatedParameter", v.name
 
 
-@pytest.mark.parametrize("path", ALL, ids=lambda p: p.name)
+@pytest.mark.parametrize("path", VALVES, ids=lambda p: p.name)
 def test_the_mode_is_the_enumeration_mode_in_every_fmu(path):
     md = read_model_description(str(path))
     mode = next(v for v in md.modelVariables if v.name == "mode")
