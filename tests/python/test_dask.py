@@ -48,8 +48,8 @@ def test_a_worker_killed_mid_map_costs_only_its_chunks(client):
     def kill_one(done, _total):
         if state or done < 8:
             return
-        # Everything the victim holds or is running now is what its death may cost.
         victim, pid = sorted(client.run(os.getpid).items())[0]
+        state["victim"] = victim
         state["held"] = len(client.has_what()[victim]) + len(client.processing()[victim])
         state["done"] = done
         os.kill(pid, signal.SIGKILL)
@@ -58,7 +58,16 @@ def test_a_worker_killed_mid_map_costs_only_its_chunks(client):
         remote = rv.regime_map(X, Y, options=OPTIONS, backend="dask", client=client, progress=kill_one)
     assert state and state["done"] < total, "the worker must die while the map runs"
     assert remote.identical(local)
-    runs = [t for t in ts.data if "relief-valve-regimes" in str(t["key"])]
-    recomputed = len(runs) - total
-    print("kill:", state, "runs:", len(runs))
-    assert 0 <= recomputed <= state["held"], (len(runs), state)
+    runs = {}
+    for t in ts.data:
+        if "relief-valve-regimes" in str(t["key"]):
+            runs.setdefault(str(t["key"]), []).append(t["worker"])
+    assert len(runs) == total
+    # Only the victim's chunks run again: every run of a chunk but its last was on the victim.
+    # (Their number is about what it held when killed; the scheduler may hand it one more
+    # between that count and the signal.)
+    again = {k: w for k, w in runs.items() if len(w) > 1}
+    print("kill:", state, "chunks run again:", len(again))
+    for key, workers in again.items():
+        assert all(w == state["victim"] for w in workers[:-1]), (key, workers, state)
+        assert workers[-1] != state["victim"], (key, workers)
