@@ -180,6 +180,7 @@ const CAPABILITIES: Capabilities = Capabilities {
     co_simulation: true,
     directional_derivatives: false,
     event_mode: false,
+    variable_step_size: true,
 };
 
 const EXPERIMENT: Experiment = Experiment {

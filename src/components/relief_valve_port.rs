@@ -67,6 +67,7 @@ const CS_ONLY: Capabilities = Capabilities {
     co_simulation: true,
     directional_derivatives: false,
     event_mode: false,
+    variable_step_size: true,
 };
 
 /// The parameter and calculated rows both port FMUs have (no volume: no β).

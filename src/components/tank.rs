@@ -91,6 +91,7 @@ pub const DESCRIPTION: Description = Description {
         co_simulation: true,
         directional_derivatives: false,
         event_mode: false,
+        variable_step_size: true,
     },
     default_experiment: Experiment {
         start_time: 0.0,

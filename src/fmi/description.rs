@@ -14,6 +14,9 @@ pub struct Capabilities {
     /// FMI 3.0 Co-Simulation `hasEventMode` and `mightReturnEarlyFromDoStep`: the model's
     /// `do_step` can stop at an event instant.
     pub event_mode: bool,
+    /// Co-Simulation `canHandleVariableCommunicationStepSize`: false for a model whose state is
+    /// laid out for one step (the line's delay buffer), which refuses a step that changes.
+    pub variable_step_size: bool,
 }
 
 impl Capabilities {
@@ -23,6 +26,7 @@ impl Capabilities {
         co_simulation: true,
         directional_derivatives: true,
         event_mode: true,
+        variable_step_size: true,
     };
 }
 

@@ -322,7 +322,10 @@ fn generate<M: FmiModel>(guid: &str) -> io::Result<String> {
             if caps.co_simulation {
                 w.create_element("CoSimulation")
                     .with_attributes(common)
-                    .with_attribute(("canHandleVariableCommunicationStepSize", "true"))
+                    .with_attribute((
+                        "canHandleVariableCommunicationStepSize",
+                        flag(caps.variable_step_size),
+                    ))
                     .write_empty()?;
             }
             write_units_and_types(w, d, Version::Fmi2)?;
@@ -446,7 +449,10 @@ fn generate3<M: FmiModel>(token: &str) -> io::Result<String> {
                 let events = flag(caps.event_mode);
                 w.create_element("CoSimulation")
                     .with_attributes(common)
-                    .with_attribute(("canHandleVariableCommunicationStepSize", "true"))
+                    .with_attribute((
+                        "canHandleVariableCommunicationStepSize",
+                        flag(caps.variable_step_size),
+                    ))
                     .with_attribute(("hasEventMode", events))
                     .with_attribute(("mightReturnEarlyFromDoStep", events))
                     .write_empty()?;

@@ -56,3 +56,11 @@ def test_a_line_alone_refuses_a_step_longer_than_half_its_delay(suffix):
     assert r["c1"][-1] == 0.0 and r["c2"][-1] == 0.0
     with pytest.raises(Exception, match="fmi[23]DoStep"):
         fmpy.simulate_fmu(str(path), fmi_type="CoSimulation", stop_time=0.02, output_interval=3e-3)
+
+
+@pytest.mark.parametrize("path", FILES, ids=lambda p: p.name)
+def test_only_the_line_declares_a_fixed_communication_step(path):
+    # The line's delay buffer is laid out for one step and it refuses a step that changes, so its
+    # description must not claim canHandleVariableCommunicationStepSize; the other ends can.
+    md = fmpy.read_model_description(str(path))
+    assert md.coSimulation.canHandleVariableCommunicationStepSize == (md.modelName != "TlmLine")

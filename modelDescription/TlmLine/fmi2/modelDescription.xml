@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TlmLine" guid="{ebedc010-ac45-8e5a-b3a3-7f051233b9df}" description="Lossless hydraulic transmission line (TLM): delay L/a, impedance rho*a/area; ends solve p = c + Zc*q" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="TlmLine" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true"/>
+<fmiModelDescription fmiVersion="2.0" modelName="TlmLine" guid="{5bc2f985-2f7e-a50d-c670-6a40b297d604}" description="Lossless hydraulic transmission line (TLM): delay L/a, impedance rho*a/area; ends solve p = c + Zc*q" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="TlmLine" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="false"/>
   <UnitDefinitions>
     <Unit name="1">
       <BaseUnit/>

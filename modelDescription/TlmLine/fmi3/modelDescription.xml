@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="TlmLine" instantiationToken="{f2b58fb8-0128-e1e4-717d-cd950b08d37c}" description="Lossless hydraulic transmission line (TLM): delay L/a, impedance rho*a/area; ends solve p = c + Zc*q" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
-  <CoSimulation modelIdentifier="TlmLine" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false" mightReturnEarlyFromDoStep="false"/>
+<fmiModelDescription fmiVersion="3.0" modelName="TlmLine" instantiationToken="{e8c5ef27-e16c-637e-fc31-10e1ab03581f}" description="Lossless hydraulic transmission line (TLM): delay L/a, impedance rho*a/area; ends solve p = c + Zc*q" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+  <CoSimulation modelIdentifier="TlmLine" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="false" hasEventMode="false" mightReturnEarlyFromDoStep="false"/>
   <UnitDefinitions>
     <Unit name="1">
       <BaseUnit/>
