@@ -144,7 +144,7 @@ pub fn quarter_wave(fmu_dir: &Path) -> Result<System, String> {
         Part {
             name: "tank",
             model: "Tank",
-            connectors: &["c", "zc", "p", "q"],
+            connectors: &["c", "zc", "p", "q", "delivered"],
             parameters: vec![("p_tank", QUARTER_WAVE_TANK)],
         },
         Part {
@@ -154,13 +154,19 @@ pub fn quarter_wave(fmu_dir: &Path) -> Result<System, String> {
             parameters: vec![
                 ("length", line.length),
                 ("initial_pressure", QUARTER_WAVE_TANK),
-                ("port2_sampling", 1.0),
             ],
         },
         Part {
             name: "valve",
             model: "ReliefValveTLM",
-            connectors: &["wave", "impedance", "pressure", "valve_flow", "lift"],
+            connectors: &[
+                "wave",
+                "impedance",
+                "mean_pressure",
+                "mean_flow",
+                "vented_volume",
+                "lift",
+            ],
             parameters: vec![],
         },
     ];
@@ -170,8 +176,9 @@ pub fn quarter_wave(fmu_dir: &Path) -> Result<System, String> {
     connections.extend([
         Connection::new(("line", "c2"), ("valve", "wave")),
         Connection::new(("line", "zc"), ("valve", "impedance")),
-        Connection::new(("valve", "pressure"), ("line", "p2")),
-        Connection::new(("valve", "valve_flow"), ("line", "q2")).scaled(-1.0),
+        // Step means (exact, from the integrated flow): the exchange conserves volume.
+        Connection::new(("valve", "mean_pressure"), ("line", "p2")),
+        Connection::new(("valve", "mean_flow"), ("line", "q2")).scaled(-1.0),
     ]);
     Ok(System {
         name: "QuarterWave".into(),

@@ -6,7 +6,7 @@
 use crate::fmi::model_interface::{FmiModel, Kind, ModelError};
 use crate::hydraulics::PoppetValve;
 use crate::hydraulics::circuit::{LineCircuit, PressureDriven as PressureDrivenEnd};
-use crate::hydraulics::line::{EndError, Line, LineParams, Port, Sampling, TlmEnd};
+use crate::hydraulics::line::{EndError, Line, LineParams, Port, TlmEnd};
 use crate::hydraulics::stability::{LineImpedance, LinearValve, QuarterWave};
 use crate::hydraulics::tank::Tank;
 
@@ -82,8 +82,9 @@ impl<M: FmiModel<Key = SiVar>> ValveEnd<M> {
     }
 }
 
-/// The TLM valve at the far end of a line: it reports its port values at the end of each step
-/// (`Sampling::Point` for the line).
+/// The TLM valve at the far end of a line: after a step it reports the step means of its port
+/// (`mean_pressure`, `mean_flow`, from the integrated vented volume), so the line's
+/// `Sampling::Mean` exchange is exactly conservative.
 pub type TlmValve = ValveEnd<PortFmu<Tlm>>;
 
 fn tlm_port(fmu: &PortFmu<Tlm>) -> Port {
@@ -107,7 +108,10 @@ impl TlmEnd for TlmValve {
 
     fn advance(&mut self, c: f64, zc: f64, h: f64) -> Result<Port, EndError> {
         self.step([(SiVar::Wave, c), (SiVar::Impedance, zc)], h)?;
-        Ok(tlm_port(&self.fmu))
+        Ok(Port {
+            pressure: self.fmu.get_real(SiVar::MeanPressure).map_err(end_error)?,
+            flow: -self.fmu.get_real(SiVar::MeanFlow).map_err(end_error)?,
+        })
     }
 }
 
@@ -159,8 +163,7 @@ pub fn quarter_wave(
         Some(kick) => (eq.flow, eq.lift * (1.0 + kick)),
         None => (0.0, 0.0),
     };
-    let mut line = Line::new(params, tank_pressure, flow).map_err(|e| e.to_string())?;
-    line.set_sampling(1, Sampling::Point);
+    let line = Line::new(params, tank_pressure, flow).map_err(|e| e.to_string())?;
     let [_, c2] = line.wave_variables();
     let end = TlmValve::new(
         &valve,

@@ -19,7 +19,7 @@ use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Role, Variable};
 use crate::hydraulics::si_params::{SiError, validate_impedance, validate_pressure};
-use crate::hydraulics::{Inlet, PoppetValve, PortValve, Scales, scaling};
+use crate::hydraulics::{Inlet, PoppetValve, PortValve, Scales, VENTED, VentingValve, scaling};
 use crate::model::{State, ValveParams};
 use crate::sim::{Counts, Event, Mode, Simulator};
 
@@ -34,6 +34,8 @@ pub trait PortForm: Clone + Send + 'static {
     fn inlet(inputs: &[f64; 2], scales: &Scales) -> Inlet;
     /// Checks an input value.
     fn check_input(key: SiVar, value: f64) -> Result<(), SiError>;
+    /// The mean inlet pressure (Pa) over a step with these held inputs and mean valve flow.
+    fn mean_pressure(inputs: &[f64; 2], mean_flow: f64) -> f64;
 }
 
 /// The pressure-driven valve (hydraulics.md §3.2).
@@ -54,6 +56,28 @@ const VELOCITY: Variable<SiVar> = Variable {
     role: Role::Output,
     ..si::VELOCITY
 };
+
+/// The valve flow integrated over the run (exact to the solver tolerance: see
+/// `crate::hydraulics::VentingValve`) and its mean over the last step, for an exactly
+/// conservative exchange with a line (the line's `Sampling::Mean`).
+const VENTED_VOLUME: Variable<SiVar> = si::si_output(
+    SiVar::VentedVolume,
+    "vented_volume",
+    55,
+    &[],
+    "m3",
+    "l",
+    "volume vented since initialization, the integral of valve_flow",
+);
+const MEAN_FLOW: Variable<SiVar> = si::si_output(
+    SiVar::MeanFlow,
+    "mean_flow",
+    56,
+    &[],
+    "m3/s",
+    "l/min",
+    "mean of valve_flow over the last communication step (valve_flow before the first)",
+);
 
 const COMMON_EXPERIMENT: Experiment = Experiment {
     start_time: 0.0,
@@ -95,6 +119,8 @@ macro_rules! port_table {
             si::Q_REF,
             si::PRECOMPRESSION,
             $($rows,)*
+            VENTED_VOLUME,
+            MEAN_FLOW,
             LIFT,
             VELOCITY,
             si::MODE_ROW,
@@ -158,6 +184,10 @@ impl PortForm for PressureDriven {
         };
         validate_pressure(name, value)
     }
+
+    fn mean_pressure(inputs: &[f64; 2], _mean_flow: f64) -> f64 {
+        inputs[0]
+    }
 }
 
 impl PortForm for Tlm {
@@ -200,6 +230,15 @@ impl PortForm for Tlm {
             "l/min",
             "valve flow Qv = Cq*x*sqrt(p), out of the line",
         ),
+        si::si_output(
+            SiVar::MeanPressure,
+            "mean_pressure",
+            57,
+            &[],
+            "Pa",
+            "bar",
+            "mean port pressure over the last step, c - Zc*mean_flow (exact: c and Zc are held)",
+        ),
     ];
     const DESCRIPTION: Description = Description {
         model_name: "ReliefValveTLM",
@@ -226,6 +265,10 @@ impl PortForm for Tlm {
             validate_impedance(value)
         }
     }
+
+    fn mean_pressure(inputs: &[f64; 2], mean_flow: f64) -> f64 {
+        inputs[0] - inputs[1] * mean_flow
+    }
 }
 
 /// A port valve FMU: the SI parameters, the held inputs, and the simulator of the scaled valve.
@@ -238,9 +281,13 @@ pub struct PortFmu<F: PortForm> {
     atol: f64,
     /// The SI state (lift, velocity): start values until initialized, then the simulator's.
     y: [f64; 2],
+    /// The vented volume (m³) since initialization.
+    vented: f64,
+    /// Mean valve flow (m³/s) and inlet pressure (Pa) over the last step; `None` before it.
+    means: Option<[f64; 2]>,
     mode: Mode,
     counts: Counts,
-    sim: Option<Simulator<PortValve, 2>>,
+    sim: Option<Simulator<VentingValve, 3>>,
     #[serde(skip)]
     form: PhantomData<F>,
 }
@@ -272,9 +319,16 @@ impl<F: PortForm> PortFmu<F> {
         State::<2>::new(self.y[0] / s.x_ref, self.y[1] / s.v_ref())
     }
 
-    fn describe(&self, e: &Event<2>) -> String {
+    /// The simulator's state: the mechanical one and the vented volume.
+    fn venting_state(&self) -> State<3> {
         let s = self.scales();
-        let si = |y: &State<2>| [y[0] * s.x_ref, y[1] * s.v_ref()];
+        let y = self.scaled_state();
+        State::<3>::new(y[0], y[1], self.vented / (s.q_ref * s.t_ref))
+    }
+
+    fn describe(&self, e: &Event<3>) -> String {
+        let s = self.scales();
+        let si = |y: &State<3>| [y[0] * s.x_ref, y[1] * s.v_ref()];
         event_message(
             e.kind,
             e.time * s.t_ref,
@@ -289,6 +343,7 @@ impl<F: PortForm> PortFmu<F> {
         if let Some(sim) = &self.sim {
             let y = sim.state();
             self.y = [y[0] * s.x_ref, y[1] * s.v_ref()];
+            self.vented = y[VENTED] * s.q_ref * s.t_ref;
             self.mode = sim.mode();
             self.counts = sim.counts();
         }
@@ -317,6 +372,8 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
             rtol: start(SiVar::Rtol),
             atol: start(SiVar::Atol),
             y: [start(SiVar::Lift), start(SiVar::Velocity)],
+            vented: 0.0,
+            means: None,
             mode: Mode::Flight,
             counts: Counts::default(),
             sim: None,
@@ -331,6 +388,15 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
             SiVar::Velocity => Some(self.y[1]),
             SiVar::ValveFlow => Some(self.model().valve_flow(&self.scaled_state()) * s.q_ref),
             SiVar::Pressure => Some(self.model().pressure(&self.scaled_state()) * s.p_ref),
+            SiVar::VentedVolume => Some(self.vented),
+            SiVar::MeanFlow => Some(match self.means {
+                Some([flow, _]) => flow,
+                None => self.model().valve_flow(&self.scaled_state()) * s.q_ref,
+            }),
+            SiVar::MeanPressure => Some(match self.means {
+                Some([_, pressure]) => pressure,
+                None => self.model().pressure(&self.scaled_state()) * s.p_ref,
+            }),
             SiVar::Rtol => Some(self.rtol),
             SiVar::Atol => Some(self.atol),
             k if k == F::INPUTS[0] => Some(self.inputs[0]),
@@ -387,10 +453,12 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
     fn initialize(&mut self, time: f64) -> Result<(), ModelError> {
         self.valve.validate()?;
         let t_ref = self.scales().t_ref;
+        self.vented = 0.0;
+        self.means = None;
         let sim = Simulator::new(
-            self.model(),
+            VentingValve(self.model()),
             time / t_ref,
-            self.scaled_state(),
+            self.venting_state(),
             sim_options(self.rtol, self.atol),
         )?;
         self.sim = Some(sim);
@@ -429,20 +497,25 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
 
     fn do_step(
         &mut self,
-        _from: f64,
+        from: f64,
         to: f64,
         _stop_at_event: bool,
     ) -> Result<StepOutcome, ModelError> {
-        let (model, t_ref) = (self.model(), self.scales().t_ref);
+        let (model, t_ref) = (VentingValve(self.model()), self.scales().t_ref);
+        let vented_before = self.vented;
         let Some(sim) = self.sim.as_mut() else {
             return Err(ModelError("the simulator is not initialized".into()));
         };
         // The inputs of this step (equal ones change nothing: see `set_model`).
         sim.set_model(model);
-        let mut events: Vec<Event<2>> = Vec::new();
+        let mut events: Vec<Event<3>> = Vec::new();
         let result = sim.advance_to(to / t_ref, &mut events);
         self.sync_from_sim();
         result?;
+        if to > from {
+            let flow = (self.vented - vented_before) / (to - from);
+            self.means = Some([flow, F::mean_pressure(&self.inputs, flow)]);
+        }
         Ok(StepOutcome {
             events: events.iter().map(|e| self.describe(e)).collect(),
             event_time: None,

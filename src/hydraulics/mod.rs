@@ -19,7 +19,7 @@ pub mod stability;
 pub mod tank;
 pub mod volume;
 
-pub use ports::{Inlet, PortValve, tlm_pressure};
+pub use ports::{Inlet, PortValve, VENTED, VentingValve, tlm_pressure};
 pub use scaling::{
     Groups, Physical, Scales, ScalingError, from_dimensionless, groups, to_dimensionless,
 };

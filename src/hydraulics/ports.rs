@@ -134,6 +134,77 @@ impl HybridModel<2> for PortValve {
     }
 }
 
+/// A [`PortValve`] whose state also carries the volume it has vented, `(y1, y2, V)` with
+/// `V' = y1·√y3` (scaled by `q_ref·t_ref`): the flow's integral then comes out of the same
+/// error-controlled integration as the motion, exact to the solver tolerance, where a
+/// quadrature of sampled flows would not be. The mechanics are the [`PortValve`]'s; impacts,
+/// the seat and the bypass leave `V` continuous (the bypass map advances it by its flow, zero
+/// on the seat).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct VentingValve(pub PortValve);
+
+/// The index of the vented volume in a [`VentingValve`]'s state.
+pub const VENTED: usize = 2;
+
+fn mechanical(y: &State<3>) -> State<2> {
+    State::<2>::new(y[LIFT], y[VELOCITY])
+}
+
+fn with_vented(m: State<2>, vented: f64) -> State<3> {
+    State::<3>::new(m[LIFT], m[VELOCITY], vented)
+}
+
+impl HybridModel<3> for VentingValve {
+    fn flight_field(&self, y: &State<3>) -> State<3> {
+        let m = mechanical(y);
+        with_vented(self.0.flight_field(&m), self.0.valve_flow(&m))
+    }
+
+    fn stick_field(&self, y: &State<3>) -> State<3> {
+        let m = mechanical(y);
+        with_vented(self.0.stick_field(&m), self.0.valve_flow(&m))
+    }
+
+    fn acceleration(&self, y: &State<3>) -> f64 {
+        self.0.acceleration(&mechanical(y))
+    }
+
+    fn impact(&self, y: &State<3>) -> State<3> {
+        impact::impact(self.0.params.r, y)
+    }
+
+    fn bypass(&self, y: &State<3>) -> bypass::BypassVerdict<3> {
+        let p = &self.0.params;
+        bypass::decide(y, &self.flight_field(y), p.r, p.bypass_tolerance, |s| {
+            self.acceleration(s)
+        })
+    }
+
+    fn stick_state(&self, y: &State<3>) -> State<3> {
+        with_vented(self.0.stick_state(&mechanical(y)), y[VENTED])
+    }
+
+    fn release_indicator(&self, y: &State<3>) -> f64 {
+        self.0.release_indicator(&mechanical(y))
+    }
+
+    fn release_state(&self, y: &State<3>) -> State<3> {
+        with_vented(self.0.release_state(&mechanical(y)), y[VENTED])
+    }
+
+    fn check_state(&self, y: &State<3>) -> Result<(), DomainError> {
+        self.0.check_state(&mechanical(y))?;
+        if !y[VENTED].is_finite() {
+            return Err(DomainError {
+                name: "vented volume",
+                value: y[VENTED],
+                domain: "finite",
+            });
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -85,7 +85,7 @@ def test_the_engines_reproduce_the_native_quarter_wave(tmp_path):
         rows = min(len(e), len(n))
         e, n = e[:rows], n[:rows]
         np.testing.assert_allclose(e[:, 0], n[:, 0], rtol=1e-12)
-        pairs = [("valve.pressure", "valve_pressure"), ("valve.valve_flow", "valve_flow"),
+        pairs = [("valve.mean_pressure", "valve_pressure"), ("valve.mean_flow", "valve_flow"),
                  ("valve.lift", "lift"), ("tank.q", "tank_flow")]
         for ce, cn in pairs:
             worst = agree(e[:, [h.index(ce)]], n[:, [hn.index(cn)]])[0]
@@ -94,6 +94,18 @@ def test_the_engines_reproduce_the_native_quarter_wave(tmp_path):
     # returns to the seat.
     lift = n[:, hn.index("lift")]
     assert lift.max() > 1e-3 and lift[len(lift) // 4:].min() < 1e-4
+
+
+def test_the_engines_conserve_volume_in_the_quarter_wave_circuit(tmp_path):
+    # Each component's own output: the tank's delivered, the valve's integrated vented volume,
+    # the line's stored volume (as of the step whose means it has received: one row later).
+    ssp = SYSTEMS / "QuarterWave.ssp"
+    for engine, (h, e) in both_engines(ssp, tmp_path, "--stop", "0.05").items():
+        delivered, vented, stored = (e[:, h.index(c)] for c in
+                                     ("tank.delivered", "valve.vented_volume", "line.stored_volume"))
+        error = delivered[:-1] - vented[:-1] - (stored[1:] - stored[0])
+        print(engine, "vented", vented[-1], "worst", np.abs(error).max() / vented[-1])
+        assert vented[-1] > 1e-5 and np.abs(error).max() <= 1e-12 * vented[-1]
 
 
 def test_a_missing_connection_is_refused_and_nothing_is_written(tmp_path):

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ReliefValvePressure" guid="{eb88c732-6598-b117-8386-2144334b6764}" description="Direct spring-loaded relief valve driven by its inlet and back pressure (SI; Co-Simulation, inputs held over a step): valve flow, lift and mode out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ReliefValvePressure" guid="{ce679ba9-8bc1-76e2-112e-a449f1f683e0}" description="Direct spring-loaded relief valve driven by its inlet and back pressure (SI; Co-Simulation, inputs held over a step): valve flow, lift and mode out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ReliefValvePressure" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -138,6 +138,12 @@
     <ScalarVariable name="valve_flow" valueReference="50" description="valve flow Qv = Cq*x*sqrt(p - p_back) (none backwards)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s" displayUnit="l/min"/>
     </ScalarVariable>
+    <ScalarVariable name="vented_volume" valueReference="55" description="volume vented since initialization, the integral of valve_flow" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m3" displayUnit="l"/>
+    </ScalarVariable>
+    <ScalarVariable name="mean_flow" valueReference="56" description="mean of valve_flow over the last communication step (valve_flow before the first)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m3/s" displayUnit="l/min"/>
+    </ScalarVariable>
     <ScalarVariable name="lift" valueReference="40" description="plug lift x above the seat (&gt;= 0)" causality="output" variability="continuous" initial="exact">
       <Real unit="m" displayUnit="mm" start="0" nominal="4e-6"/>
     </ScalarVariable>
@@ -159,13 +165,15 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="23" dependencies="21 22 24"/>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
+      <Unknown index="23" dependencies="21 22 26"/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
       <Unknown index="26"/>
       <Unknown index="27"/>
       <Unknown index="28"/>
       <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="13"/>
@@ -177,10 +185,12 @@
       <Unknown index="19"/>
       <Unknown index="20"/>
       <Unknown index="23"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
       <Unknown index="28"/>
       <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ReliefValvePressure" instantiationToken="{272a345f-5e7d-dee7-7a6d-a514dc3a19dc}" description="Direct spring-loaded relief valve driven by its inlet and back pressure (SI; Co-Simulation, inputs held over a step): valve flow, lift and mode out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ReliefValvePressure" instantiationToken="{3f8e979c-37df-300d-585a-f1b41f3c5e9c}" description="Direct spring-loaded relief valve driven by its inlet and back pressure (SI; Co-Simulation, inputs held over a step): valve flow, lift and mode out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ReliefValvePressure" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false" mightReturnEarlyFromDoStep="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -90,6 +90,8 @@
     <Float64 name="inlet_pressure" valueReference="31" description="pressure at the valve inlet, held over each step" causality="input" variability="continuous" unit="Pa" displayUnit="bar" start="0"/>
     <Float64 name="back_pressure" valueReference="32" description="pressure at the valve outlet, held over each step" causality="input" variability="continuous" unit="Pa" displayUnit="bar" start="0"/>
     <Float64 name="valve_flow" valueReference="50" description="valve flow Qv = Cq*x*sqrt(p - p_back) (none backwards)" causality="output" variability="continuous" initial="calculated" unit="m3/s" displayUnit="l/min"/>
+    <Float64 name="vented_volume" valueReference="55" description="volume vented since initialization, the integral of valve_flow" causality="output" variability="continuous" initial="calculated" unit="m3" displayUnit="l"/>
+    <Float64 name="mean_flow" valueReference="56" description="mean of valve_flow over the last communication step (valve_flow before the first)" causality="output" variability="continuous" initial="calculated" unit="m3/s" displayUnit="l/min"/>
     <Float64 name="lift" valueReference="40" description="plug lift x above the seat (&gt;= 0)" causality="output" variability="continuous" initial="exact" unit="m" displayUnit="mm" start="0" nominal="4e-6"/>
     <Float64 name="velocity" valueReference="41" description="plug velocity v" causality="output" variability="continuous" initial="exact" unit="m/s" displayUnit="mm/s" start="0" nominal="0.0176"/>
     <Enumeration name="mode" valueReference="51" description="flight (off the seat) or stick (resting on the seat)" causality="output" variability="discrete" initial="calculated" declaredType="Mode"/>
@@ -99,6 +101,8 @@
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="50" dependencies="31 32 40"/>
+    <Output valueReference="55" dependencies=""/>
+    <Output valueReference="56" dependencies=""/>
     <Output valueReference="40"/>
     <Output valueReference="41"/>
     <Output valueReference="51"/>
@@ -114,6 +118,8 @@
     <InitialUnknown valueReference="27"/>
     <InitialUnknown valueReference="28"/>
     <InitialUnknown valueReference="50"/>
+    <InitialUnknown valueReference="55"/>
+    <InitialUnknown valueReference="56"/>
     <InitialUnknown valueReference="51"/>
     <InitialUnknown valueReference="52"/>
     <InitialUnknown valueReference="53"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ReliefValveTLM" guid="{63ea1294-2be8-b097-dbbc-c296fc0984a8}" description="Direct spring-loaded relief valve at the end of a transmission line (SI; Co-Simulation, wave variable and impedance held over a step): port pressure and valve flow out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ReliefValveTLM" guid="{fdfa744d-fcea-1782-c8c0-4611b5929ff6}" description="Direct spring-loaded relief valve at the end of a transmission line (SI; Co-Simulation, wave variable and impedance held over a step): port pressure and valve flow out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ReliefValveTLM" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -141,6 +141,15 @@
     <ScalarVariable name="valve_flow" valueReference="50" description="valve flow Qv = Cq*x*sqrt(p), out of the line" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s" displayUnit="l/min"/>
     </ScalarVariable>
+    <ScalarVariable name="mean_pressure" valueReference="57" description="mean port pressure over the last step, c - Zc*mean_flow (exact: c and Zc are held)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa" displayUnit="bar"/>
+    </ScalarVariable>
+    <ScalarVariable name="vented_volume" valueReference="55" description="volume vented since initialization, the integral of valve_flow" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m3" displayUnit="l"/>
+    </ScalarVariable>
+    <ScalarVariable name="mean_flow" valueReference="56" description="mean of valve_flow over the last communication step (valve_flow before the first)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m3/s" displayUnit="l/min"/>
+    </ScalarVariable>
     <ScalarVariable name="lift" valueReference="40" description="plug lift x above the seat (&gt;= 0)" causality="output" variability="continuous" initial="exact">
       <Real unit="m" displayUnit="mm" start="0" nominal="4e-6"/>
     </ScalarVariable>
@@ -162,14 +171,17 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="23" dependencies="21 22 25"/>
-      <Unknown index="24" dependencies="21 22 25"/>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
+      <Unknown index="23" dependencies="21 22 28"/>
+      <Unknown index="24" dependencies="21 22 28"/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
       <Unknown index="28"/>
       <Unknown index="29"/>
       <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="13"/>
@@ -182,10 +194,13 @@
       <Unknown index="20"/>
       <Unknown index="23"/>
       <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
       <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
       <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

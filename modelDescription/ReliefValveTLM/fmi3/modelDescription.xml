@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ReliefValveTLM" instantiationToken="{cb3ca325-3913-8f40-413d-597be2190be8}" description="Direct spring-loaded relief valve at the end of a transmission line (SI; Co-Simulation, wave variable and impedance held over a step): port pressure and valve flow out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ReliefValveTLM" instantiationToken="{b27f8d25-2818-7e6c-f2f2-38d15109a2ce}" description="Direct spring-loaded relief valve at the end of a transmission line (SI; Co-Simulation, wave variable and impedance held over a step): port pressure and valve flow out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ReliefValveTLM" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false" mightReturnEarlyFromDoStep="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -91,6 +91,9 @@
     <Float64 name="impedance" valueReference="34" description="characteristic impedance Zc = rho*a/Ap of the line end (&gt;= 0; illustrative: water, a = 1250 m/s, 25 mm bore)" causality="input" variability="continuous" unit="Pa.s/m3" start="2.5e9"/>
     <Float64 name="pressure" valueReference="42" description="pressure at the port p = c - Zc*Qv" causality="output" variability="continuous" initial="calculated" unit="Pa" displayUnit="bar"/>
     <Float64 name="valve_flow" valueReference="50" description="valve flow Qv = Cq*x*sqrt(p), out of the line" causality="output" variability="continuous" initial="calculated" unit="m3/s" displayUnit="l/min"/>
+    <Float64 name="mean_pressure" valueReference="57" description="mean port pressure over the last step, c - Zc*mean_flow (exact: c and Zc are held)" causality="output" variability="continuous" initial="calculated" unit="Pa" displayUnit="bar"/>
+    <Float64 name="vented_volume" valueReference="55" description="volume vented since initialization, the integral of valve_flow" causality="output" variability="continuous" initial="calculated" unit="m3" displayUnit="l"/>
+    <Float64 name="mean_flow" valueReference="56" description="mean of valve_flow over the last communication step (valve_flow before the first)" causality="output" variability="continuous" initial="calculated" unit="m3/s" displayUnit="l/min"/>
     <Float64 name="lift" valueReference="40" description="plug lift x above the seat (&gt;= 0)" causality="output" variability="continuous" initial="exact" unit="m" displayUnit="mm" start="0" nominal="4e-6"/>
     <Float64 name="velocity" valueReference="41" description="plug velocity v" causality="output" variability="continuous" initial="exact" unit="m/s" displayUnit="mm/s" start="0" nominal="0.0176"/>
     <Enumeration name="mode" valueReference="51" description="flight (off the seat) or stick (resting on the seat)" causality="output" variability="discrete" initial="calculated" declaredType="Mode"/>
@@ -101,6 +104,9 @@
   <ModelStructure>
     <Output valueReference="42" dependencies="33 34 40"/>
     <Output valueReference="50" dependencies="33 34 40"/>
+    <Output valueReference="57" dependencies=""/>
+    <Output valueReference="55" dependencies=""/>
+    <Output valueReference="56" dependencies=""/>
     <Output valueReference="40"/>
     <Output valueReference="41"/>
     <Output valueReference="51"/>
@@ -117,6 +123,9 @@
     <InitialUnknown valueReference="28"/>
     <InitialUnknown valueReference="42"/>
     <InitialUnknown valueReference="50"/>
+    <InitialUnknown valueReference="57"/>
+    <InitialUnknown valueReference="55"/>
+    <InitialUnknown valueReference="56"/>
     <InitialUnknown valueReference="51"/>
     <InitialUnknown valueReference="52"/>
     <InitialUnknown valueReference="53"/>

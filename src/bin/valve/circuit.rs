@@ -32,7 +32,8 @@ pub struct CircuitArgs {
     /// End time (s).
     #[arg(long, default_value_t = 0.3)]
     pub t_end: f64,
-    /// Samples at every communication point: time,tank_flow,valve_pressure,valve_flow,lift.
+    /// Samples at every communication point: time,tank_flow,valve_pressure,valve_flow,lift
+    /// (flows and pressure: the means over the step just taken).
     #[arg(long, default_value = "circuit.csv")]
     pub output: PathBuf,
     /// Plot of valve pressure and lift against time.
