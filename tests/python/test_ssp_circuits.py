@@ -71,11 +71,15 @@ def test_libcosim_and_the_fmpy_master_agree(name, stop, tmp_path):
     assert worst.max() <= 1e-6, dict(zip(outputs(ssp), worst))
 
 
-def test_the_engines_reproduce_the_native_quarter_wave(tmp_path):
+# The line delay 1.8 ms of QuarterWave.ssp in 2, 8 and 16 communication steps (whole ns).
+@pytest.mark.parametrize("steps_per_delay", [2, 8, 16])
+def test_the_engines_reproduce_the_native_quarter_wave(steps_per_delay, tmp_path):
     ssp = SYSTEMS / "QuarterWave.ssp"
-    res = both_engines(ssp, tmp_path, "--stop", "0.05")
+    step = 1.8e-3 / steps_per_delay
+    res = both_engines(ssp, tmp_path, "--stop", "0.05", "--step", repr(step))
     native = tmp_path / "native.csv"
-    r = subprocess.run([str(VALVE), "circuit", "--from-rest", "--t-end", "0.05", "--output", str(native)],
+    r = subprocess.run([str(VALVE), "circuit", "--from-rest", "--t-end", "0.05", "--output", str(native),
+                        "--steps-per-delay", str(steps_per_delay)],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     hn, n = table(native)
@@ -89,6 +93,7 @@ def test_the_engines_reproduce_the_native_quarter_wave(tmp_path):
                  ("valve.lift", "lift"), ("tank.q", "tank_flow")]
         for ce, cn in pairs:
             worst = agree(e[:, [h.index(ce)]], n[:, [hn.index(cn)]])[0]
+            print(f"T/h = {steps_per_delay} {engine} {ce}: {worst:.2e}")
             assert worst <= 1e-6, f"{engine} {ce}: {worst}"
     # Not a quiet start: the valve opens by more than its equilibrium lift (0.785 mm) and
     # returns to the seat.
