@@ -93,3 +93,43 @@ fn the_sampled_circuit_oscillates_at_the_lossless_line_mode() {
         assert!(pair[0] / pair[1] > 3.0, "not second order: {errors:?}");
     }
 }
+
+/// A non-finite port value is refused at the first step as at any later one, with the port and
+/// the quantity named, and the line is left as it was: the same line then runs a good step.
+#[test]
+fn a_non_finite_port_at_the_first_step_is_refused_and_changes_nothing() {
+    use relief_valve::hydraulics::line::{LineError, Port};
+    let h = LineParams::DEFAULT.delay() / 4.0;
+    let good = Port {
+        pressure: TANK,
+        flow: 0.0,
+    };
+    for (bad, name) in [
+        (
+            Port {
+                pressure: f64::NAN,
+                flow: 0.0,
+            },
+            "pressure",
+        ),
+        (
+            Port {
+                pressure: TANK,
+                flow: f64::INFINITY,
+            },
+            "flow",
+        ),
+    ] {
+        let mut line = Line::new(LineParams::DEFAULT, TANK, 0.0).unwrap();
+        let before = line.wave_variables();
+        let err = line.advance(h, [good, bad]).unwrap_err();
+        assert!(
+            matches!(err, LineError::NotFinite { port: 2, name: n, .. } if n == name),
+            "{err:?}"
+        );
+        assert!(err.to_string().contains(name), "{err}");
+        assert_eq!(line.wave_variables(), before);
+        line.advance(h, [good, good]).unwrap();
+        assert!(line.wave_variables().iter().all(|c| c.is_finite()));
+    }
+}

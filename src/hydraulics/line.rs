@@ -269,16 +269,16 @@ impl Line {
     /// holds the wave variables for the next step.
     pub fn advance(&mut self, h: f64, ports: [Port; 2]) -> Result<(), LineError> {
         self.check_step(h)?;
-        if self.steps > 0 {
-            for (i, port) in ports.iter().enumerate() {
-                for (name, value) in [("pressure", port.pressure), ("flow", port.flow)] {
-                    if !value.is_finite() {
-                        return Err(LineError::NotFinite {
-                            port: i + 1,
-                            name,
-                            value,
-                        });
-                    }
+        // Also at the first step: its ports seed the point-sampled trapezoid, so a NaN there
+        // would reach the waves one step later.
+        for (i, port) in ports.iter().enumerate() {
+            for (name, value) in [("pressure", port.pressure), ("flow", port.flow)] {
+                if !value.is_finite() {
+                    return Err(LineError::NotFinite {
+                        port: i + 1,
+                        name,
+                        value,
+                    });
                 }
             }
         }

@@ -64,3 +64,14 @@ def test_only_the_line_declares_a_fixed_communication_step(path):
     # description must not claim canHandleVariableCommunicationStepSize; the other ends can.
     md = fmpy.read_model_description(str(path))
     assert md.coSimulation.canHandleVariableCommunicationStepSize == (md.modelName != "TlmLine")
+
+
+@pytest.mark.parametrize("suffix", ["", "-fmi3"])
+@pytest.mark.parametrize("name", ["p1", "q2", "initial_pressure"])
+def test_a_line_refuses_a_non_finite_start_before_the_first_step(suffix, name):
+    # A NaN port input or initial pressure is an error naming the variable, before any wave
+    # is computed from it (no NaN output).
+    path = TARGET / "fmu" / f"TlmLine{suffix}.fmu"
+    with pytest.raises(Exception, match="fmi[23]"):
+        fmpy.simulate_fmu(str(path), fmi_type="CoSimulation", stop_time=0.004, output_interval=1e-3,
+                          start_values={name: float("nan")})
