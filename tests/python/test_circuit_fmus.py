@@ -56,3 +56,22 @@ def test_a_line_alone_refuses_a_step_longer_than_half_its_delay(suffix):
     assert r["c1"][-1] == 0.0 and r["c2"][-1] == 0.0
     with pytest.raises(Exception, match="fmi[23]DoStep"):
         fmpy.simulate_fmu(str(path), fmi_type="CoSimulation", stop_time=0.02, output_interval=3e-3)
+
+
+@pytest.mark.parametrize("path", FILES, ids=lambda p: p.name)
+def test_only_the_line_declares_a_fixed_communication_step(path):
+    # The line's delay buffer is laid out for one step and it refuses a step that changes, so its
+    # description must not claim canHandleVariableCommunicationStepSize; the other ends can.
+    md = fmpy.read_model_description(str(path))
+    assert md.coSimulation.canHandleVariableCommunicationStepSize == (md.modelName != "TlmLine")
+
+
+@pytest.mark.parametrize("suffix", ["", "-fmi3"])
+@pytest.mark.parametrize("name", ["p1", "q2", "initial_pressure"])
+def test_a_line_refuses_a_non_finite_start_before_the_first_step(suffix, name):
+    # A NaN port input or initial pressure is an error naming the variable, before any wave
+    # is computed from it (no NaN output).
+    path = TARGET / "fmu" / f"TlmLine{suffix}.fmu"
+    with pytest.raises(Exception, match="fmi[23]"):
+        fmpy.simulate_fmu(str(path), fmi_type="CoSimulation", stop_time=0.004, output_interval=1e-3,
+                          start_values={name: float("nan")})
