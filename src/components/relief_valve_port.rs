@@ -16,7 +16,7 @@ use super::relief_valve::sim_options;
 use super::si_variables::{self as si, SiVar};
 use super::units::{MODE, SI_UNITS, event_message, mode_value, saturating_i32};
 use crate::fmi::description::{Capabilities, Description, Experiment};
-use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
+use crate::fmi::model_interface::{FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Role, Variable};
 use crate::hydraulics::si_params::{SiError, validate_impedance, validate_pressure};
 use crate::hydraulics::{Inlet, PoppetValve, PortValve, Scales, VENTED, VentingValve, scaling};
@@ -464,35 +464,6 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
         self.sim = Some(sim);
         self.sync_from_sim();
         Ok(())
-    }
-
-    // No Model Exchange (the description declares none; the registry refuses it).
-    fn continuous_states(&self, _x: &mut [f64]) {}
-
-    fn set_continuous_states(&mut self, _x: &[f64]) -> Result<(), ModelError> {
-        Ok(())
-    }
-
-    fn nominals(&self, _x: &mut [f64]) {}
-
-    fn derivatives(&self, _dx: &mut [f64]) {}
-
-    fn event_indicators(&self, _z: &mut [f64]) {}
-
-    fn event_update(&mut self, _time: f64) -> Result<EventOutcome, ModelError> {
-        Ok(EventOutcome::default())
-    }
-
-    fn directional_derivative(
-        &self,
-        _unknowns: &[SiVar],
-        _knowns: &[SiVar],
-        _seed: &[f64],
-        _out: &mut [f64],
-    ) -> Result<(), ModelError> {
-        Err(ModelError(
-            "directional derivatives are not provided".into(),
-        ))
     }
 
     fn do_step(

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::units::SI_UNITS as UNITS;
 use crate::fmi::description::{Capabilities, Description, Experiment};
-use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
+use crate::fmi::model_interface::{FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Variable, input, output, parameter, time};
 use crate::hydraulics::line::{Line, LineParams, Port, Sampling};
 
@@ -352,29 +352,6 @@ impl FmiModel for LineFmu {
     fn initialize(&mut self, _time: f64) -> Result<(), ModelError> {
         self.line = Some(self.fresh_line()?);
         Ok(())
-    }
-
-    // No Model Exchange: the FMU is Co-Simulation only and has no states.
-    fn continuous_states(&self, _x: &mut [f64]) {}
-    fn set_continuous_states(&mut self, _x: &[f64]) -> Result<(), ModelError> {
-        Ok(())
-    }
-    fn nominals(&self, _x: &mut [f64]) {}
-    fn derivatives(&self, _dx: &mut [f64]) {}
-    fn event_indicators(&self, _z: &mut [f64]) {}
-    fn event_update(&mut self, _time: f64) -> Result<EventOutcome, ModelError> {
-        Ok(EventOutcome::default())
-    }
-    fn directional_derivative(
-        &self,
-        _unknowns: &[Var],
-        _knowns: &[Var],
-        _seed: &[f64],
-        _out: &mut [f64],
-    ) -> Result<(), ModelError> {
-        Err(ModelError(
-            "the line provides no directional derivatives".into(),
-        ))
     }
 
     fn do_step(&mut self, from: f64, to: f64, _stop: bool) -> Result<StepOutcome, ModelError> {

@@ -79,23 +79,34 @@ pub trait FmiModel: Clone + Serialize + DeserializeOwned + Send + 'static {
     /// `fmi2ExitInitializationMode`: checks the parameters and start values, prepares the run.
     fn initialize(&mut self, time: f64) -> Result<(), ModelError>;
 
-    // Model Exchange.
-    fn continuous_states(&self, x: &mut [f64]);
-    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), ModelError>;
-    fn nominals(&self, x: &mut [f64]);
-    fn derivatives(&self, dx: &mut [f64]);
-    fn event_indicators(&self, z: &mut [f64]);
-    fn event_update(&mut self, time: f64) -> Result<EventOutcome, ModelError>;
+    // Model Exchange. The defaults serve a Co-Simulation-only FMU (no continuous states, no
+    // event indicators): the registry never makes a Model Exchange instance of one.
+    fn continuous_states(&self, _x: &mut [f64]) {}
+    fn set_continuous_states(&mut self, _x: &[f64]) -> Result<(), ModelError> {
+        Ok(())
+    }
+    fn nominals(&self, _x: &mut [f64]) {}
+    fn derivatives(&self, _dx: &mut [f64]) {}
+    fn event_indicators(&self, _z: &mut [f64]) {}
+    fn event_update(&mut self, _time: f64) -> Result<EventOutcome, ModelError> {
+        Ok(EventOutcome::default())
+    }
 
     /// Directional derivatives: `out[i] = Σ_j ∂unknowns[i]/∂knowns[j] · seed[j]`, exact, at
-    /// the current state and mode (the slices have matching lengths).
+    /// the current state and mode (the slices have matching lengths). By default refused, for
+    /// FMUs whose description does not declare them.
     fn directional_derivative(
         &self,
-        unknowns: &[Self::Key],
-        knowns: &[Self::Key],
-        seed: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), ModelError>;
+        _unknowns: &[Self::Key],
+        _knowns: &[Self::Key],
+        _seed: &[f64],
+        _out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        Err(ModelError(format!(
+            "{} provides no directional derivatives",
+            Self::description().model_identifier
+        )))
+    }
 
     // Co-Simulation.
     /// Advances from `from` to `to` with every event inside the step, or, with
