@@ -123,18 +123,8 @@ impl<A: TlmEnd, B: TlmEnd> LineCircuit<A, B> {
     }
 
     /// Steps until `t_end` (the last step ends at the first communication point at or past it).
-    pub fn run_until(
-        &mut self,
-        t_end: f64,
-        mut each: impl FnMut(&Self),
-    ) -> Result<(), CircuitError> {
-        positive("end time", t_end)?;
-        each(self);
-        while self.time() < t_end * (1.0 - 1e-12) {
-            self.step()?;
-            each(self);
-        }
-        Ok(())
+    pub fn run_until(&mut self, t_end: f64, each: impl FnMut(&Self)) -> Result<(), CircuitError> {
+        run_stepped(self, t_end, Self::time, Self::step, each)
     }
 
     /// The volume balance as of the last step the line has received.
@@ -216,17 +206,25 @@ impl<V: PressureDriven> VolumeCircuit<V> {
         Ok(())
     }
 
-    pub fn run_until(
-        &mut self,
-        t_end: f64,
-        mut each: impl FnMut(&Self),
-    ) -> Result<(), CircuitError> {
-        positive("end time", t_end)?;
-        each(self);
-        while self.time() < t_end * (1.0 - 1e-12) {
-            self.step()?;
-            each(self);
-        }
-        Ok(())
+    pub fn run_until(&mut self, t_end: f64, each: impl FnMut(&Self)) -> Result<(), CircuitError> {
+        run_stepped(self, t_end, Self::time, Self::step, each)
     }
+}
+
+/// Steps a circuit until `t_end` (the last step ends at the first communication point at or past
+/// it), showing `each` the start and every step: the one loop of both circuits.
+fn run_stepped<C>(
+    circuit: &mut C,
+    t_end: f64,
+    time: impl Fn(&C) -> f64,
+    mut step: impl FnMut(&mut C) -> Result<(), CircuitError>,
+    mut each: impl FnMut(&C),
+) -> Result<(), CircuitError> {
+    positive("end time", t_end)?;
+    each(circuit);
+    while time(circuit) < t_end * (1.0 - 1e-12) {
+        step(circuit)?;
+        each(circuit);
+    }
+    Ok(())
 }
