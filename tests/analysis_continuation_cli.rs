@@ -1,19 +1,11 @@
 //! `valve continue` and `valve homoclinic` on the command line: outputs, the special points as
 //! JSON, and failures named.
 
-use std::process::{Command, Output};
-
-fn valve(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_valve"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod support;
+use support::valve;
 
 fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("valve-continue-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    support::scratch("continue", name)
 }
 
 #[test]

@@ -1,7 +1,9 @@
 //! Regime maps (issue 11): the parallel map equals the point-by-point classification on any
 //! number of threads, and bad input is refused before any point is simulated.
 
-use std::process::Command;
+mod support;
+use support::valve;
+
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use relief_valve::analysis::bifurcation::Param;
@@ -154,13 +156,6 @@ fn bad_grids_are_refused_before_any_point_is_simulated() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("two different parameters"), "{e}");
-}
-
-fn valve(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_valve"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 #[test]

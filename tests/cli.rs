@@ -1,19 +1,13 @@
 //! The `valve` command: outputs, and bad input exiting with status 2 and one line.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod support;
+use support::valve;
 
-fn valve(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_valve"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use std::path::Path;
+use std::process::Output;
 
 fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("valve-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    support::scratch("cli", name)
 }
 
 fn assert_refused(out: &Output, needle: &str) {

@@ -2,22 +2,16 @@
 //! through the scaling), `scale` both ways, and bad parameter files refused with exit status 2
 //! and one line naming the parameter and its unit.
 
+mod support;
+use support::valve;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 const EXAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/valve-si.toml");
 
-fn valve(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_valve"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("valve-cli-si-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+fn scratch(name: &str) -> std::path::PathBuf {
+    support::scratch("cli-si", name)
 }
 
 fn ok(out: &Output) -> String {
