@@ -4,7 +4,7 @@
 mod support;
 use support::valve;
 
-fn scratch(name: &str) -> std::path::PathBuf {
+fn scratch(name: &str) -> support::Scratch {
     support::scratch("continue", name)
 }
 

@@ -1,5 +1,7 @@
 //! The plots of the analysis commands: written, valid SVG, with labelled axes (issue 4).
 
+mod support;
+
 use std::path::Path;
 use std::process::Command;
 
@@ -12,10 +14,8 @@ fn valve(args: &[&str]) -> std::process::Output {
     out
 }
 
-fn scratch() -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("valve-plots-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+fn scratch(name: &str) -> support::Scratch {
+    support::scratch("plots", name)
 }
 
 /// Parses the SVG and returns the text of its `<text>` elements.
@@ -52,7 +52,7 @@ fn assert_labels(path: &Path, labels: &[&str]) {
 
 #[test]
 fn family_poincare_and_bifurcation_plots_have_labelled_axes() {
-    let dir = scratch();
+    let dir = scratch("family");
     let family = dir.join("family.svg");
     valve(&["family", "--n", "6", "--plot", family.to_str().unwrap()]);
     assert_labels(&family, &["pump flow q", "stick time", "period"]);

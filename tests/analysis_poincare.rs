@@ -1,6 +1,8 @@
 //! Poincaré sections (issue 4): period 1 below the border, and impact counts that agree with the
 //! event log of `valve simulate` over the same run.
 
+mod support;
+
 use std::process::Command;
 
 use relief_valve::analysis::poincare::{
@@ -18,10 +20,8 @@ fn valve(args: &[&str]) -> std::process::Output {
     out
 }
 
-fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("valve-analysis-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+fn scratch(name: &str) -> support::Scratch {
+    support::scratch("analysis", name)
 }
 
 #[test]

@@ -160,8 +160,7 @@ fn bad_grids_are_refused_before_any_point_is_simulated() {
 
 #[test]
 fn the_command_refuses_bad_input_in_one_line_and_writes_nothing() {
-    let dir = std::env::temp_dir().join(format!("valve-regimes-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = support::scratch("regimes", "refused");
     let csv = dir.join("map.csv");
     let csv = csv.to_str().unwrap();
     let common = ["regimes", "--output", csv];
@@ -204,8 +203,7 @@ fn the_command_refuses_bad_input_in_one_line_and_writes_nothing() {
 
 #[test]
 fn the_command_writes_one_row_per_point_and_a_map_with_a_legend() {
-    let dir = std::env::temp_dir().join(format!("valve-regimes-ok-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = support::scratch("regimes", "ok");
     let (csv, svg) = (dir.join("map.csv"), dir.join("map.svg"));
     let out = valve(&[
         "regimes",

@@ -6,7 +6,7 @@ use support::valve;
 use std::path::Path;
 use std::process::Output;
 
-fn scratch(name: &str) -> std::path::PathBuf {
+fn scratch(name: &str) -> support::Scratch {
     support::scratch("cli", name)
 }
 

@@ -10,7 +10,7 @@ use std::process::Output;
 
 const EXAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/valve-si.toml");
 
-fn scratch(name: &str) -> std::path::PathBuf {
+fn scratch(name: &str) -> support::Scratch {
     support::scratch("cli-si", name)
 }
 
@@ -145,7 +145,8 @@ fn scale_maps_both_ways() {
         "--bulk-modulus",
         "2e9",
     ]));
-    let file = scratch("reverse").join("valve.toml");
+    let reverse = scratch("reverse");
+    let file = reverse.join("valve.toml");
     std::fs::write(&file, &text).unwrap();
     let back = json(&valve(&["scale", "--params", file.to_str().unwrap()]));
     for (k, v) in [
@@ -159,15 +160,16 @@ fn scale_maps_both_ways() {
         assert!((got - v).abs() <= 1e-12 * v, "{k}: {got}");
     }
     // JSON files are read as well.
-    let as_json = scratch("json").join("valve.json");
+    let json_dir = scratch("json");
+    let as_json = json_dir.join("valve.json");
     let value: toml::Value = toml::from_str(&text).unwrap();
     std::fs::write(&as_json, serde_json::to_string(&value).unwrap()).unwrap();
     let again = json(&valve(&["scale", "--params", as_json.to_str().unwrap()]));
     assert_eq!(again["groups"], back["groups"]);
 }
 
-/// The example with one line replaced.
-fn spoiled(name: &str, key: &str, value: &str) -> PathBuf {
+/// The example with one line replaced, in its scratch folder (kept while the guard lives).
+fn spoiled(name: &str, key: &str, value: &str) -> (support::Scratch, PathBuf) {
     let text = std::fs::read_to_string(EXAMPLE).unwrap();
     let mut out = String::new();
     for line in text.lines() {
@@ -178,9 +180,10 @@ fn spoiled(name: &str, key: &str, value: &str) -> PathBuf {
             out.push('\n');
         }
     }
-    let path = scratch(name).join("valve.toml");
+    let dir = scratch(name);
+    let path = dir.join("valve.toml");
     std::fs::write(&path, out).unwrap();
-    path
+    (dir, path)
 }
 
 fn refused(out: &Output, needles: &[&str]) {
@@ -203,7 +206,7 @@ fn bad_parameter_files_exit_2_naming_the_parameter_and_its_unit() {
         ("pump_flow", "-1e-6", &["pump_flow", "m3/s"]),
         ("density", "\"water\"", &["density"]),
     ] {
-        let file = spoiled(key, key, value);
+        let (_dir, file) = spoiled(key, key, value);
         for cmd in [
             &["simulate", "--t-end", "0.01", "--params"][..],
             &["scale", "--params"],
@@ -213,7 +216,8 @@ fn bad_parameter_files_exit_2_naming_the_parameter_and_its_unit() {
             refused(&valve(&args), needles);
         }
     }
-    let unknown = scratch("unknown").join("valve.toml");
+    let unknown_dir = scratch("unknown");
+    let unknown = unknown_dir.join("valve.toml");
     std::fs::write(
         &unknown,
         std::fs::read_to_string(EXAMPLE).unwrap() + "spring_rate = 3\n",

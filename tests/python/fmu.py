@@ -2,10 +2,12 @@
 44 FMI 2.0 functions (independent of fmpy's wrappers, so every status can be checked), and
 isolated subprocess runs for tests that could crash."""
 
+import atexit
 import ctypes as C
 import json
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -44,6 +46,7 @@ def reference(*args):
 
 def extract():
     d = pathlib.Path(tempfile.mkdtemp(prefix="relief_valve_fmu_"))
+    atexit.register(shutil.rmtree, d, ignore_errors=True)
     with zipfile.ZipFile(FMU) as z:
         z.extractall(d)
     return d

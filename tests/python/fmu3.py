@@ -1,9 +1,11 @@
 """A raw ctypes binding of all 75 FMI 3.0 functions of the FMI 3.0 FMU (independent of fmpy's
 wrappers, so every status can be checked), for tests run in subprocesses (`from fmu3 import *`)."""
 
+import atexit
 import ctypes as C
 import os
 import pathlib
+import shutil
 import tempfile
 import zipfile
 
@@ -105,6 +107,7 @@ class Library3:
 
     def __init__(self):
         d = pathlib.Path(tempfile.mkdtemp(prefix="relief_valve_fmu3_"))
+        atexit.register(shutil.rmtree, d, ignore_errors=True)
         with zipfile.ZipFile(FMU3) as z:
             z.extractall(d)
         self.dir = d

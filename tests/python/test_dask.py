@@ -19,10 +19,12 @@ Y = ("delta", 9.5, 10.5, 8)
 
 
 @pytest.fixture()
-def client():
+def client(tmp_path):
     logging.getLogger("distributed").setLevel(logging.ERROR)
+    # The workers' scratch space in the test's own folder, not the working directory.
     with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+        local_directory=str(tmp_path),
     ) as cluster, distributed.Client(cluster) as c:
         yield c
 
