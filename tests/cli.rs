@@ -135,6 +135,10 @@ fn bad_input_exits_2_with_one_line() {
     assert_refused(&valve(&["simulate", "--t-end", "NaN"]), "t-end");
     assert_refused(&valve(&["orbit", "--rtol", "NaN"]), "rtol");
     assert_refused(
+        &valve(&["simulate", "--t-end", "1", "--settle-speed", "NaN"]),
+        "settle speed",
+    );
+    assert_refused(
         &valve(&[
             "simulate",
             "--t-end",

@@ -1,7 +1,7 @@
 //! Out-of-domain parameters and initial states are refused with the quantity's name.
 
 use relief_valve::model::{ReliefValve, State, ValveParams};
-use relief_valve::sim::{SimError, SimOptions, Simulator};
+use relief_valve::sim::{ImpactPolicy, SimError, SimOptions, Simulator};
 use relief_valve::solver::Tolerances;
 
 #[test]
@@ -72,6 +72,20 @@ fn out_of_domain_states_and_tolerances_are_refused() {
         ..Default::default()
     };
     assert!(Simulator::new(valve, 0.0, State::<3>::new(0.0, 0.0, 10.0), bad).is_err());
+    // A settle speed that no impact can fall below (NaN) would leave chatter unbounded.
+    for speed in [f64::NAN, -1e-9, f64::INFINITY] {
+        let bad = SimOptions {
+            impacts: ImpactPolicy {
+                settle_speed: speed,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        match Simulator::new(valve, 0.0, State::<3>::new(0.0, 0.0, 10.0), bad) {
+            Err(e @ SimError::BadSettleSpeed(_)) => assert!(e.to_string().contains("settle speed")),
+            other => panic!("settle speed {speed}: expected a refusal, got {other:?}"),
+        }
+    }
 }
 
 #[test]

@@ -83,27 +83,20 @@ impl Default for SolverIn {
 
 impl SolverIn {
     pub fn options(&self) -> PyResult<SimOptions> {
-        let tolerances = Tolerances {
-            rtol: self.rtol,
-            atol: self.atol,
-        };
-        tolerances.validate().map_err(invalid)?;
-        let method: Method = self.method.parse().map_err(invalid)?;
-        if !(self.settle_speed.is_finite() && self.settle_speed >= 0.0) {
-            return Err(invalid(format!(
-                "settle_speed {} must be finite and >= 0",
-                self.settle_speed
-            )));
-        }
-        Ok(SimOptions {
-            method,
-            tolerances,
+        let options = SimOptions {
+            method: self.method.parse().map_err(invalid)?,
+            tolerances: Tolerances {
+                rtol: self.rtol,
+                atol: self.atol,
+            },
             impacts: ImpactPolicy {
                 bypass: self.bypass,
                 settle_speed: self.settle_speed,
             },
             ..SimOptions::default()
-        })
+        };
+        options.validate::<3>().map_err(invalid)?;
+        Ok(options)
     }
 }
 

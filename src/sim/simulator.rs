@@ -68,6 +68,28 @@ impl Default for SimOptions {
     }
 }
 
+impl SimOptions {
+    /// Accepts options a run of an `N`-state model can use: valid tolerances, a positive
+    /// finite longest step, a finite settle speed `>= 0` and a section on one of the states.
+    /// [`Simulator::new`] checks this; front ends call it to refuse bad flags before a run.
+    pub fn validate<const N: usize>(&self) -> Result<(), SimError> {
+        self.tolerances.validate().map_err(SimError::Tolerances)?;
+        if !(self.max_step.is_finite() && self.max_step > 0.0) {
+            return Err(SimError::BadMaxStep(self.max_step));
+        }
+        let settle = self.impacts.settle_speed;
+        if !(settle.is_finite() && settle >= 0.0) {
+            return Err(SimError::BadSettleSpeed(settle));
+        }
+        if let Some(section) = self.section
+            && (section.component >= N || !section.value.is_finite())
+        {
+            return Err(SimError::BadSection(section));
+        }
+        Ok(())
+    }
+}
+
 /// Counters of what a run did.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct Counts {
@@ -98,12 +120,15 @@ pub enum SimError {
     Domain { time: f64, source: DomainError },
     #[error(transparent)]
     Solver(#[from] SolverError),
-    #[error("invalid tolerances: {0}")]
+    /// The solver's own message already says "invalid tolerances".
+    #[error("{0}")]
     Tolerances(SolverError),
     #[error("target time {target} is not a finite time at or after the current time {time}")]
     BadTarget { target: f64, time: f64 },
     #[error("sample interval {0} is not a positive finite number")]
     BadInterval(f64),
+    #[error("settle speed {0} must be finite and >= 0")]
+    BadSettleSpeed(f64),
     #[error(
         "gave up at t = {time} after {steps} integrator steps in one call: the parameters make the \
          system too stiff or too fast for the tolerances (the limit is SimOptions::max_steps_per_call)"
@@ -200,18 +225,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         state: State<N>,
         options: SimOptions,
     ) -> Result<Self, SimError> {
-        options
-            .tolerances
-            .validate()
-            .map_err(SimError::Tolerances)?;
-        if !(options.max_step.is_finite() && options.max_step > 0.0) {
-            return Err(SimError::BadMaxStep(options.max_step));
-        }
-        if let Some(section) = options.section
-            && (section.component >= N || !section.value.is_finite())
-        {
-            return Err(SimError::BadSection(section));
-        }
+        options.validate::<N>()?;
         model
             .check_state(&state)
             .map_err(|source| SimError::Domain { time, source })?;

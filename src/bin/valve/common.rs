@@ -81,26 +81,20 @@ pub struct SolverArgs {
 
 impl SolverArgs {
     pub fn options(&self) -> CliResult<SimOptions> {
-        let tolerances = Tolerances {
-            rtol: self.rtol,
-            atol: self.atol,
-        };
-        tolerances.validate()?;
-        if !(self.settle_speed.is_finite() && self.settle_speed >= 0.0) {
-            return Err(CliError(format!(
-                "--settle-speed {} must be finite and >= 0",
-                self.settle_speed
-            )));
-        }
-        Ok(SimOptions {
+        let options = SimOptions {
             method: self.method,
-            tolerances,
+            tolerances: Tolerances {
+                rtol: self.rtol,
+                atol: self.atol,
+            },
             impacts: ImpactPolicy {
                 bypass: !self.no_bypass,
                 settle_speed: self.settle_speed,
             },
             ..SimOptions::default()
-        })
+        };
+        options.validate::<3>()?;
+        Ok(options)
     }
 }
 
