@@ -9,6 +9,10 @@
 //! trajectory carries its squared distance to `E` as a fourth state, so the entries into the
 //! sphere are located by the simulator as section crossings.
 
+pub mod eigen;
+pub mod gap;
+pub mod lifted;
+
 use nalgebra::{Complex, Vector3};
 use serde::Serialize;
 
