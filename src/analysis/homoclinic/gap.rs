@@ -84,6 +84,8 @@ pub struct Segment {
     pub time: f64,
     pub stable_coordinate: f64,
     pub unstable_amplitude: f64,
+    /// The angle `atan2(c_b, c_a)` there.
+    pub unstable_phase: f64,
     /// `(c_s, |c_u|) / lift` where it ends (at the next backward impact, or on escape).
     pub end: [f64; 2],
 }
@@ -118,16 +120,18 @@ impl Tracker {
             time: 0.0,
             stable_coordinate: f64::NAN,
             unstable_amplitude: f64::NAN,
+            unstable_phase: f64::NAN,
             end: [f64::NAN; 2],
         });
     }
 
-    fn scaled(&self, y: &State<3>) -> (f64, f64, f64) {
+    fn scaled(&self, y: &State<3>) -> (f64, f64, f64, f64) {
         let c = self.basis.coordinates(y) / self.lift;
         (
             (y - self.basis.centre).norm() / self.lift,
             c[0],
-            (c[1] * c[1] + c[2] * c[2]).sqrt(),
+            c[1].hypot(c[2]),
+            c[2].atan2(c[1]),
         )
     }
 }
@@ -135,7 +139,7 @@ impl Tracker {
 impl Observer<4> for Tracker {
     fn on_event(&mut self, event: &Event<4>) {
         if event.kind == EventKind::Impact {
-            let (_, cs, cu) = self.scaled(&Reversed::physical(&event.before));
+            let (_, cs, cu, _) = self.scaled(&Reversed::physical(&event.before));
             self.current().end = [cs, cu];
             let k = self.segments.len() as u32;
             self.new_segment(k);
@@ -146,7 +150,7 @@ impl Observer<4> for Tracker {
         if self.escaped {
             return;
         }
-        let (d, cs, cu) = self.scaled(&Reversed::physical(s));
+        let (d, cs, cu, phase) = self.scaled(&Reversed::physical(s));
         if d > ESCAPE || !d.is_finite() {
             self.escaped = true;
             self.current().end = [cs, cu];
@@ -159,6 +163,7 @@ impl Observer<4> for Tracker {
                 time,
                 stable_coordinate: cs,
                 unstable_amplitude: cu,
+                unstable_phase: phase,
                 ..*seg
             };
         }
@@ -235,6 +240,16 @@ impl StableBranch {
 /// linear flow to `|c_u| = lift`, `c_s·|c_u|^{|λ|/σ}` (lengths in lifts).
 pub fn linear_gap(segment: &Segment, basis: &Eigenbasis) -> f64 {
     segment.stable_coordinate * segment.unstable_amplitude.powf(-basis.lambda / basis.sigma)
+}
+
+impl Segment {
+    /// The angle on the unstable circle of radius `start` (in lifts) of the orbit of the
+    /// unstable manifold that this flight follows near E: the linear flow turns the angle
+    /// by `−ω·t` while the amplitude grows by `e^{σt}`.
+    pub fn unstable_angle(&self, basis: &Eigenbasis, start: f64) -> f64 {
+        let turn = basis.omega / basis.sigma * (self.unstable_amplitude / start).ln();
+        (self.unstable_phase + turn).rem_euclid(std::f64::consts::TAU)
+    }
 }
 
 /// A sign change of the side of backward flight `flight` between two parameter values,

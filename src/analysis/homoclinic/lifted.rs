@@ -153,9 +153,9 @@ impl HybridModel<4> for Reversed {
     fn impact(&self, s: &State<4>) -> State<4> {
         // Backward speed w = −y2 < 0 arriving; the pre-impact forward velocity is −y2/r, so the
         // backward speed leaving is −w/r.
-        let mut out = *s;
-        out[1] = -s[1] / self.valve.params.r;
-        out
+        let mut y = Self::physical(s);
+        y[1] = -y[1] / self.valve.params.r;
+        self.lift(y)
     }
 
     fn bypass(&self, _s: &State<4>) -> BypassVerdict<4> {

@@ -1,121 +1,209 @@
 //! `valve homoclinic`: the search for the Shilnikov homoclinic orbit of the free-flight
-//! equilibrium: the stable points and the returning unstable curve on a small sphere, over q.
+//! equilibrium. The stable manifold's branches run backwards through the seat over a scan of
+//! one parameter; each flip of the side on which a branch passes E is bisected. With
+//! `--plot`, the returning unstable curve near the stable point just below and above the first
+//! homoclinic parameter found.
 
 use std::path::PathBuf;
 
 use clap::Args;
+use relief_valve::analysis::bifurcation::Param;
 use relief_valve::analysis::family::linspace;
-use relief_valve::analysis::homoclinic::{SphereSetup, chart, scan};
+use relief_valve::analysis::homoclinic::eigen::Eigenbasis;
+use relief_valve::analysis::homoclinic::gap::{Branch, GapSetup, Located, scan_gap, stable_branch};
+use relief_valve::analysis::homoclinic::{Returns, Sphere, SphereSetup, returns_near};
 use relief_valve::analysis::plot::{Panel, Series, Style, render_svg};
+use relief_valve::model::ValveParams;
 
+use crate::bifurcation::ParamArg;
 use crate::common::{CliError, CliResult, ModelArgs, SolverArgs, finite, write_text};
 
 #[derive(Args, Debug)]
 pub struct HomoclinicArgs {
-    /// First value of q scanned.
+    /// The parameter scanned (the others come from the model flags).
+    #[arg(long, value_enum, default_value = "delta")]
+    pub param: ParamArg,
+    /// First value scanned.
     #[arg(long)]
     pub from: f64,
-    /// Last value of q scanned.
+    /// Last value scanned.
     #[arg(long)]
     pub to: f64,
-    /// Values of q (evenly spaced, ends included).
-    #[arg(long, default_value_t = 11)]
+    /// Values (evenly spaced, ends included).
+    #[arg(long, default_value_t = 41)]
     pub n: usize,
-    /// Radius of the sphere around the equilibrium.
-    #[arg(long, default_value_t = 1e-2)]
-    pub radius: f64,
-    /// Distance from the equilibrium at which the manifolds start.
-    #[arg(long, default_value_t = 1e-7)]
+    /// Bisect each flip of a side to a bracket of this width in the parameter.
+    #[arg(long, default_value_t = 1e-10)]
+    pub tol: f64,
+    /// Distance from E, in units of its lift, at which the manifolds start.
+    #[arg(long, default_value_t = 1e-6)]
     pub start: f64,
-    /// Trajectories on the unstable circle.
-    #[arg(long, default_value_t = 72)]
-    pub points: usize,
-    /// A trajectory that has not come back by then does not return.
-    #[arg(long, default_value_t = 20.0)]
+    /// Radius of the circle in the unstable eigenplane for --plot, in units of the lift.
+    #[arg(long, default_value_t = 1e-3)]
+    pub circle: f64,
+    /// Radius of the sphere about E for --plot, in units of its lift (below 1).
+    #[arg(long, default_value_t = 0.05)]
+    pub radius: f64,
+    /// Backward time allowed to a stable branch, and forward time to an unstable trajectory.
+    #[arg(long, default_value_t = 30.0)]
     pub max_time: f64,
-    /// SVG: the returning curve on the sphere (chart at the stable point s−) at the first and
-    /// last value, or at the ends of the first candidate bracket.
+    /// Backward impacts allowed to a stable branch.
+    #[arg(long, default_value_t = 8)]
+    pub max_impacts: u32,
+    /// SVG: the returning unstable curve near s− at the first homoclinic value ∓ this offset.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// The offset in the parameter for --plot.
+    #[arg(long, default_value_t = 1e-4)]
+    pub plot_offset: f64,
+    /// Half-width of the window of angles on the unstable circle for --plot, about the
+    /// homoclinic orbit's angle (the returning curve is stretched by about ρ / circle).
+    #[arg(long, default_value_t = 1e-4)]
+    pub plot_width: f64,
     #[command(flatten)]
     pub model: ModelArgs,
     #[command(flatten)]
     pub solver: SolverArgs,
 }
 
+fn located_json(l: &Located) -> serde_json::Value {
+    serde_json::json!({
+        "param": l.param.name(),
+        "branch": l.branch.name(),
+        "flight": l.flight,
+        "value": 0.5 * (l.bracket[0] + l.bracket[1]),
+        "bracket": l.bracket,
+        "bisections": l.bisections,
+        "first_distance": l.first_distance,
+        "final_distance": l.final_distance,
+        "final_gap": l.final_gap,
+        "homoclinic": l.homoclinic,
+    })
+}
+
+/// The returning curve near s− at `params`, around the unstable angle of the homoclinic
+/// orbit found at the neighbouring value.
+fn curve_near(
+    params: &ValveParams,
+    sphere_setup: &SphereSetup,
+    theta: f64,
+    width: f64,
+) -> CliResult<Returns> {
+    let sphere = Sphere::new(params, sphere_setup)?;
+    Ok(returns_near(&sphere, 0, theta, width, 81)?)
+}
+
 pub fn run(args: &HomoclinicArgs) -> CliResult {
-    finite("from", args.from)?;
-    finite("to", args.to)?;
-    finite("radius", args.radius)?;
-    finite("start", args.start)?;
-    finite("max-time", args.max_time)?;
+    for (flag, v) in [
+        ("from", args.from),
+        ("to", args.to),
+        ("tol", args.tol),
+        ("start", args.start),
+        ("radius", args.radius),
+        ("circle", args.circle),
+        ("max-time", args.max_time),
+        ("plot-offset", args.plot_offset),
+        ("plot-width", args.plot_width),
+    ] {
+        finite(flag, v)?;
+    }
     if args.n < 2 {
         return Err(CliError("--n must be at least 2".into()));
     }
-    let base = args.model.params()?;
-    let setup = SphereSetup {
-        radius: args.radius,
-        start: args.start,
-        points: args.points,
-        max_time: args.max_time,
-        sim: args.solver.options()?,
-    };
-    let values = linspace(args.from, args.to, args.n);
-    let result = scan(&base, &values, &setup)?;
-    if let Some(path) = &args.plot {
-        let (first, last) = match result.candidates.first() {
-            Some(&(_, a, b)) => (a, b),
-            None => (args.from, args.to),
-        };
-        let which = result.candidates.first().map_or(1, |c| c.0);
-        let panels: Vec<Panel> = result
-            .cuts
-            .iter()
-            .filter(|c| c.q == first || c.q == last)
-            .map(|c| {
-                Panel::new(
-                    &format!(
-                        "Returning unstable curve on the sphere ρ = {}, q = {}",
-                        args.radius, c.q
-                    ),
-                    "along the sphere / ρ",
-                    "across / ρ",
-                )
-                .with(Series::new(Style::Markers, chart(c, which)).labelled("returns"))
-                .with(Series::new(Style::Markers, vec![(0.0, 0.0)]).labelled("stable point"))
-            })
-            .collect();
-        write_text(path, &render_svg(&panels, 800, 900).map_err(CliError)?)?;
+    let small = args.start.max(args.circle);
+    if !(args.start > 0.0 && args.circle > 0.0 && small < args.radius && args.radius < 1.0) {
+        return Err(CliError(format!(
+            "need 0 < --start, --circle < --radius < 1 (in units of the equilibrium's lift; a \
+             sphere of radius 1 reaches the seat): start = {}, circle = {}, radius = {}",
+            args.start, args.circle, args.radius
+        )));
     }
-    let rows: Vec<serde_json::Value> = result
-        .cuts
+    if !(args.tol > 0.0 && args.max_time > 0.0) {
+        return Err(CliError("--tol and --max-time must be positive".into()));
+    }
+    let param = Param::from(args.param);
+    let base = args.model.params()?;
+    let sim = args.solver.options()?;
+    let values = linspace(args.from, args.to, args.n);
+    for &v in &values {
+        param.set(&base, v).validate()?;
+    }
+    let setup = GapSetup {
+        start: args.start,
+        max_time: args.max_time,
+        max_impacts: args.max_impacts,
+        sim,
+    };
+    let scan = scan_gap(&base, param, &values, &setup, args.tol)?;
+    let rows: Vec<serde_json::Value> = scan
+        .points
         .iter()
-        .map(|c| {
-            serde_json::json!({
-                "q": c.q,
-                "returned": c.returns.iter().filter(|r| r.1.is_some()).count(),
-                "nearest_distance": [c.nearest[0].1, c.nearest[1].1],
-                "nearest_relative": [c.nearest[0].1 / args.radius, c.nearest[1].1 / args.radius],
-                "signed_distance": c.signed_distance,
-                "stable_points": c.stable,
-                "equilibrium": c.equilibrium,
-            })
+        .map(|p| match &p.branches {
+            Ok(b) => serde_json::json!({
+                "value": p.value,
+                "branches": b.iter().map(|b| serde_json::json!({
+                    "branch": b.branch.name(),
+                    "impacts": b.segments.len() - 1,
+                    "escaped": b.escaped,
+                    "min_distance": b.segments.iter().skip(1).map(|s| s.min_distance).collect::<Vec<_>>(),
+                    "sides": (0..b.segments.len()).map(|k| b.side(k)).collect::<Vec<_>>(),
+                })).collect::<Vec<_>>(),
+            }),
+            Err(e) => serde_json::json!({"value": p.value, "error": e}),
         })
         .collect();
-    let candidates: Vec<serde_json::Value> = result
-        .candidates
-        .iter()
-        .map(|&(k, a, b)| serde_json::json!({"stable_point": if k == 0 {"s+"} else {"s-"}, "bracket": [a, b]}))
-        .collect();
+    let homoclinic: Vec<&Located> = scan.located.iter().filter(|l| l.homoclinic).collect();
+    let mut plotted = serde_json::Value::Null;
+    if let (Some(path), Some(first)) = (&args.plot, homoclinic.first()) {
+        let value = 0.5 * (first.bracket[0] + first.bracket[1]);
+        let at = param.set(&base, value);
+        let branch = stable_branch(&at, &setup, Branch::Seat)?;
+        let basis = Eigenbasis::new(&at)?;
+        let theta = branch.segments[first.flight].unstable_angle(&basis, args.circle);
+        let sphere_setup = SphereSetup {
+            radius: args.radius,
+            start: args.start,
+            circle: args.circle,
+            max_time: args.max_time,
+            sim,
+        };
+        let mut panels = Vec::new();
+        let mut sides = Vec::new();
+        for (label, v) in [
+            ("below", value - args.plot_offset),
+            ("above", value + args.plot_offset),
+        ] {
+            let r = curve_near(&param.set(&base, v), &sphere_setup, theta, args.plot_width)?;
+            sides.push(serde_json::json!({
+                "which": label, "value": v, "returns": r.points.len(), "lost": r.lost,
+                "nearest": r.nearest,
+            }));
+            let curve: Vec<(f64, f64)> = r.points.iter().map(|p| (p.1, p.2)).collect();
+            panels.push(
+                Panel::new(
+                    &format!(
+                        "{} = {v:.10} ({label}): returning unstable curve near s−, ρ = {} lift",
+                        param.name(),
+                        args.radius
+                    ),
+                    "chart about s− / ρ",
+                    "chart about s− / ρ",
+                )
+                .with(Series::new(Style::Line, curve).labelled("returning curve"))
+                .with(Series::new(Style::Markers, vec![(0.0, 0.0)]).labelled("s−")),
+            );
+        }
+        write_text(path, &render_svg(&panels, 800, 900).map_err(CliError)?)?;
+        plotted = serde_json::json!({"value": value, "theta": theta, "sides": sides});
+    }
     println!(
         "{}",
         serde_json::json!({
-            "radius": args.radius,
-            "points": args.points,
+            "param": param.name(),
             "scan": rows,
-            "candidates": candidates,
-            "located": result.located,
-            "found": result.located.iter().any(|l| l.homoclinic),
+            "located": scan.located.iter().map(located_json).collect::<Vec<_>>(),
+            "found": !homoclinic.is_empty(),
+            "plot": plotted,
         })
     );
     Ok(())
