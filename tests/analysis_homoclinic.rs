@@ -242,7 +242,7 @@ fn the_homoclinic_orbit_is_located_where_the_side_flips_and_the_returning_curve_
     let theta = branch.segments[2].unstable_angle(&basis, sphere_setup.circle);
     let signed = |delta: f64| {
         let sphere = Sphere::new(&at(0.01, delta), &sphere_setup).unwrap();
-        let r = returns_near(&sphere, 0, theta, 1e-4, 41).unwrap();
+        let r = returns_near(&sphere, 0, theta, 1e-4, 41, 0.02).unwrap();
         let n = r.nearest.unwrap();
         assert!(!n.at_end, "{n:?}");
         n.signed

@@ -19,7 +19,8 @@ use super::lifted::{Form, Reversed};
 use crate::analysis::bifurcation::Param;
 use crate::analysis::poincare::AnalysisError;
 use crate::model::{ReliefValve, State, ValveParams};
-use crate::sim::{Event, EventKind, ImpactPolicy, Mode, Observer, SimOptions, Simulator};
+use crate::sim::{Event, EventKind, ImpactPolicy, Mode, Observer, SimError, SimOptions, Simulator};
+use crate::solver::SolverError;
 
 /// How the backward branches are run; lengths in units of the equilibrium's lift (its
 /// distance from the seat), so one setup serves every parameter.
@@ -95,8 +96,12 @@ pub struct Segment {
 pub struct StableBranch {
     pub branch: Branch,
     pub segments: Vec<Segment>,
-    /// It left for good (`|y − E| > ESCAPE·lift`, or the backward flow blew up).
+    /// It left for good (`|y − E| > ESCAPE·lift`, the backward flow blew up, or it left the
+    /// domain).
     pub escaped: bool,
+    /// It left the domain (a pressure below 0 backwards): no orbit of the valve comes from
+    /// there, so the branch has no further flights.
+    pub left_domain: bool,
     pub time: f64,
 }
 
@@ -105,6 +110,8 @@ struct Tracker {
     lift: f64,
     segments: Vec<Segment>,
     escaped: bool,
+    /// `(c_s, |c_u|) / lift` at the last sample.
+    last: [f64; 2],
 }
 
 impl Tracker {
@@ -151,6 +158,9 @@ impl Observer<4> for Tracker {
             return;
         }
         let (d, cs, cu, phase) = self.scaled(&Reversed::physical(s));
+        if d.is_finite() {
+            self.last = [cs, cu];
+        }
         if d > ESCAPE || !d.is_finite() {
             self.escaped = true;
             self.current().end = [cs, cu];
@@ -200,7 +210,9 @@ pub fn stable_branch(
         lift,
         segments: Vec::new(),
         escaped: false,
+        last: [f64::NAN; 2],
     };
+    let mut left_domain = false;
     tracker.new_segment(0);
     while !tracker.escaped
         && sim.time() < setup.max_time
@@ -209,17 +221,25 @@ pub fn stable_branch(
         let target = (sim.time() + 0.25).min(setup.max_time);
         match sim.advance_sampled(target, SAMPLE, &mut tracker) {
             Ok(()) => {}
-            // Backwards the valve is anti-damped: far from E the flow blows up in finite time.
-            Err(crate::sim::SimError::Solver(crate::solver::SolverError::NonFinite { .. })) => {
+            // Backwards the valve is anti-damped: far from E the flow blows up in finite time,
+            // or it leaves the domain (negative pressure). Either way the branch has left.
+            Err(SimError::Solver(SolverError::NonFinite { .. })) => tracker.escaped = true,
+            Err(SimError::Domain { .. }) => {
                 tracker.escaped = true;
+                left_domain = true;
             }
             Err(e) => return Err(e.into()),
+        }
+        if tracker.escaped && tracker.current().end[0].is_nan() {
+            let last = tracker.last;
+            tracker.current().end = last;
         }
     }
     Ok(StableBranch {
         branch,
         segments: tracker.segments,
         escaped: tracker.escaped,
+        left_domain,
         time: sim.time(),
     })
 }

@@ -198,22 +198,21 @@ pub struct Returns {
     pub nearest: Option<Nearest>,
 }
 
-/// Refinement of the returning curve: chords near the stable point longer than this (in
-/// units of ρ) are split by halving their angle interval.
-pub const CHORD: f64 = 0.02;
-/// Only chords within this distance (in ρ) of the stable point are refined.
+/// Chords further than this (in ρ) from the stable point are never refined.
 const NEAR: f64 = 2.0;
 /// The smallest angle interval split.
 const MIN_ANGLE: f64 = 1e-13;
 
 /// The returning curve for angles `theta ± width` (`samples` evenly, then refined near the
-/// stable point `which` until chords are below [`CHORD`]).
+/// stable point `which`, by halving angle intervals, until chords passing within
+/// `min(100·chord, NEAR)` ρ of it are below `chord` ρ).
 pub fn returns_near(
     sphere: &Sphere,
     which: usize,
     theta: f64,
     width: f64,
     samples: usize,
+    chord: f64,
 ) -> Result<Returns, AnalysisError> {
     let chart = Chart::new(sphere.basis.centre, sphere.stable[which]);
     let at = |t: f64| -> Result<Option<(f64, f64)>, AnalysisError> {
@@ -230,9 +229,9 @@ pub fn returns_near(
         let ((ta, ya), (tb, yb)) = (points[k], points[k + 1]);
         let split = match (ya, yb) {
             (Some(a), Some(b)) => {
-                let chord = (a.0 - b.0).hypot(a.1 - b.1);
+                let length = (a.0 - b.0).hypot(a.1 - b.1);
                 let pass = nearest(&[a, b], (0.0, 0.0)).map_or(f64::INFINITY, |n| n.distance);
-                chord > CHORD && pass < NEAR.max(chord)
+                length > chord && pass < (100.0 * chord).min(NEAR).max(length)
             }
             (Some(a), None) | (None, Some(a)) => a.0.hypot(a.1) < NEAR,
             (None, None) => false,

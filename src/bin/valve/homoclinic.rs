@@ -11,7 +11,7 @@ use relief_valve::analysis::bifurcation::Param;
 use relief_valve::analysis::family::linspace;
 use relief_valve::analysis::homoclinic::eigen::Eigenbasis;
 use relief_valve::analysis::homoclinic::gap::{Branch, GapSetup, Located, scan_gap, stable_branch};
-use relief_valve::analysis::homoclinic::{Returns, Sphere, SphereSetup, returns_near};
+use relief_valve::analysis::homoclinic::{Sphere, SphereSetup, returns_near};
 use relief_valve::analysis::plot::{Panel, Series, Style, render_svg};
 use relief_valve::model::ValveParams;
 
@@ -60,6 +60,22 @@ pub struct HomoclinicArgs {
     /// homoclinic orbit's angle (the returning curve is stretched by about ρ / circle).
     #[arg(long, default_value_t = 1e-4)]
     pub plot_width: f64,
+    /// Trace the located orbits along a second parameter: the scan of --param is repeated at
+    /// --along-n values of it (evenly spaced, ends included).
+    #[arg(long, value_enum)]
+    pub along: Option<ParamArg>,
+    #[arg(long, requires = "along")]
+    pub along_from: Option<f64>,
+    #[arg(long, requires = "along")]
+    pub along_to: Option<f64>,
+    #[arg(long, default_value_t = 11)]
+    pub along_n: usize,
+    /// CSV of the traced orbits (with --along): one row per orbit and value.
+    #[arg(long, requires = "along")]
+    pub csv: Option<PathBuf>,
+    /// SVG of the traced orbits in the plane of the two parameters (with --along).
+    #[arg(long, requires = "along")]
+    pub curve_plot: Option<PathBuf>,
     #[command(flatten)]
     pub model: ModelArgs,
     #[command(flatten)]
@@ -79,18 +95,6 @@ fn located_json(l: &Located) -> serde_json::Value {
         "final_gap": l.final_gap,
         "homoclinic": l.homoclinic,
     })
-}
-
-/// The returning curve near s− at `params`, around the unstable angle of the homoclinic
-/// orbit found at the neighbouring value.
-fn curve_near(
-    params: &ValveParams,
-    sphere_setup: &SphereSetup,
-    theta: f64,
-    width: f64,
-) -> CliResult<Returns> {
-    let sphere = Sphere::new(params, sphere_setup)?;
-    Ok(returns_near(&sphere, 0, theta, width, 81)?)
 }
 
 pub fn run(args: &HomoclinicArgs) -> CliResult {
@@ -134,6 +138,9 @@ pub fn run(args: &HomoclinicArgs) -> CliResult {
         max_impacts: args.max_impacts,
         sim,
     };
+    if let Some(along) = args.along {
+        return run_along(args, Param::from(along), param, &base, &values, &setup);
+    }
     let scan = scan_gap(&base, param, &values, &setup, args.tol)?;
     let rows: Vec<serde_json::Value> = scan
         .points
@@ -167,32 +174,54 @@ pub fn run(args: &HomoclinicArgs) -> CliResult {
             max_time: args.max_time,
             sim,
         };
-        let mut panels = Vec::new();
+        let mut curves = Vec::new();
         let mut sides = Vec::new();
         for (label, v) in [
             ("below", value - args.plot_offset),
             ("above", value + args.plot_offset),
         ] {
-            let r = curve_near(&param.set(&base, v), &sphere_setup, theta, args.plot_width)?;
+            let sphere = Sphere::new(&param.set(&base, v), &sphere_setup)?;
+            let coarse = returns_near(&sphere, 0, theta, args.plot_width, 81, 0.02)?;
+            // Zoomed about s− to a few times the curve's distance from it, resolved there.
+            let zoom = 4.0 * coarse.nearest.map_or(1.0, |n| n.distance);
+            let fine = returns_near(&sphere, 0, theta, args.plot_width, 81, zoom / 20.0)?;
             sides.push(serde_json::json!({
-                "which": label, "value": v, "returns": r.points.len(), "lost": r.lost,
-                "nearest": r.nearest,
+                "which": label, "value": v, "returns": fine.points.len(), "lost": fine.lost,
+                "nearest": fine.nearest,
             }));
-            let curve: Vec<(f64, f64)> = r.points.iter().map(|p| (p.1, p.2)).collect();
-            panels.push(
-                Panel::new(
-                    &format!(
-                        "{} = {v:.10} ({label}): returning unstable curve near s−, ρ = {} lift",
-                        param.name(),
-                        args.radius
-                    ),
-                    "chart about s− / ρ",
-                    "chart about s− / ρ",
-                )
-                .with(Series::new(Style::Line, curve).labelled("returning curve"))
-                .with(Series::new(Style::Markers, vec![(0.0, 0.0)]).labelled("s−")),
-            );
+            curves.push((label, v, coarse, fine, zoom));
         }
+        let zoom = curves.iter().map(|c| c.4).fold(0.0, f64::max);
+        let title = |what: &str| {
+            format!(
+                "Returning unstable curve near s− ({what}), {} = {value:.10} ± {}, ρ = {} lift",
+                param.name(),
+                args.plot_offset,
+                args.radius
+            )
+        };
+        let mut panels = [
+            Panel::new(&title("chart about s−"), "x / ρ", "y / ρ"),
+            Panel::new(&title("zoomed"), "x / ρ", "y / ρ"),
+        ];
+        for (label, v, coarse, fine, _) in &curves {
+            let name = format!("{label}: {} = {v:.10}", param.name());
+            let all: Vec<(f64, f64)> = coarse.points.iter().map(|p| (p.1, p.2)).collect();
+            let near: Vec<(f64, f64)> = fine
+                .points
+                .iter()
+                .map(|p| (p.1, p.2))
+                .filter(|p| p.0.abs() < 1.5 * zoom && p.1.abs() < 1.5 * zoom)
+                .collect();
+            panels[0] = panels[0]
+                .clone()
+                .with(Series::new(Style::Line, all).labelled(name.clone()));
+            panels[1] = panels[1]
+                .clone()
+                .with(Series::new(Style::Line, near).labelled(name));
+        }
+        let panels =
+            panels.map(|p| p.with(Series::new(Style::Markers, vec![(0.0, 0.0)]).labelled("s−")));
         write_text(path, &render_svg(&panels, 800, 900).map_err(CliError)?)?;
         plotted = serde_json::json!({"value": value, "theta": theta, "sides": sides});
     }
@@ -204,6 +233,92 @@ pub fn run(args: &HomoclinicArgs) -> CliResult {
             "located": scan.located.iter().map(located_json).collect::<Vec<_>>(),
             "found": !homoclinic.is_empty(),
             "plot": plotted,
+        })
+    );
+    Ok(())
+}
+
+/// The scan of `param` repeated along `along`: every side flip that is a homoclinic orbit, as
+/// CSV rows and points in the (along, param) plane, one series per flight.
+fn run_along(
+    args: &HomoclinicArgs,
+    along: Param,
+    param: Param,
+    base: &ValveParams,
+    values: &[f64],
+    setup: &GapSetup,
+) -> CliResult {
+    let (Some(from), Some(to)) = (args.along_from, args.along_to) else {
+        return Err(CliError("--along needs --along-from and --along-to".into()));
+    };
+    finite("along-from", from)?;
+    finite("along-to", to)?;
+    if args.along_n < 1 {
+        return Err(CliError("--along-n must be at least 1".into()));
+    }
+    let mut rows = Vec::new();
+    let mut csv = format!(
+        "{a},flight,{p},bracket_lo,bracket_hi,final_distance_lo,final_distance_hi,homoclinic\n",
+        a = along.name(),
+        p = param.name()
+    );
+    for a in linspace(from, to, args.along_n) {
+        let at = along.set(base, a);
+        at.validate()?;
+        let scan = scan_gap(&at, param, values, setup, args.tol)?;
+        for l in &scan.located {
+            let value = 0.5 * (l.bracket[0] + l.bracket[1]);
+            csv += &format!(
+                "{a},{},{value},{},{},{},{},{}\n",
+                l.flight,
+                l.bracket[0],
+                l.bracket[1],
+                l.final_distance[0],
+                l.final_distance[1],
+                l.homoclinic
+            );
+            rows.push((a, l.clone()));
+        }
+    }
+    if let Some(path) = &args.csv {
+        write_text(path, &csv)?;
+    }
+    if let Some(path) = &args.curve_plot {
+        let mut flights: Vec<usize> = rows.iter().map(|r| r.1.flight).collect();
+        flights.sort_unstable();
+        flights.dedup();
+        let mut panel = Panel::new(
+            &format!(
+                "Homoclinic orbits of E: {} against {} (by backward impacts of s−)",
+                param.name(),
+                along.name()
+            ),
+            along.name(),
+            param.name(),
+        );
+        for f in flights {
+            let points: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| r.1.flight == f && r.1.homoclinic)
+                .map(|r| (r.0, 0.5 * (r.1.bracket[0] + r.1.bracket[1])))
+                .collect();
+            if !points.is_empty() {
+                panel = panel
+                    .with(Series::new(Style::Markers, points).labelled(format!("{f} impacts")));
+            }
+        }
+        write_text(path, &render_svg(&[panel], 900, 600).map_err(CliError)?)?;
+    }
+    println!(
+        "{}",
+        serde_json::json!({
+            "param": param.name(),
+            "along": along.name(),
+            "curve": rows.iter().map(|(a, l)| {
+                let mut v = located_json(l);
+                v[along.name()] = serde_json::json!(a);
+                v
+            }).collect::<Vec<_>>(),
         })
     );
     Ok(())
