@@ -11,6 +11,8 @@ use relief_valve::analysis::homoclinic::{Sphere, SphereSetup, returns_near};
 use relief_valve::model::{ReliefValve, State, ValveParams, jacobian};
 use relief_valve::sim::{Event, EventKind, ImpactPolicy, SimOptions, Simulator};
 
+mod support;
+
 fn at(q: f64, delta: f64) -> ValveParams {
     ValveParams {
         q,
@@ -253,4 +255,90 @@ fn the_homoclinic_orbit_is_located_where_the_side_flips_and_the_returning_curve_
         below.abs() < 2e-4 && above.abs() < 2e-4,
         "{below:e} {above:e}"
     );
+}
+
+#[test]
+fn valve_homoclinic_reports_the_orbit_and_plots_the_curve_on_both_sides() {
+    let dir = support::scratch("homoclinic", "plot");
+    let (svg, csv) = (dir.join("sides.svg"), dir.join("curve.csv"));
+    let out = support::valve(&[
+        "homoclinic",
+        "--param",
+        "delta",
+        "--from",
+        "20.9",
+        "--to",
+        "20.95",
+        "--n",
+        "2",
+        "--q",
+        "0.01",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{out:?}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["found"], true);
+    let l = &v["located"][0];
+    assert_eq!(l["flight"], 2);
+    assert_eq!(l["branch"], "s-");
+    let sides = v["plot"]["sides"].as_array().unwrap();
+    let signed: Vec<f64> = sides
+        .iter()
+        .map(|s| s["nearest"]["signed"].as_f64().unwrap())
+        .collect();
+    assert!(signed[0] * signed[1] < 0.0, "{signed:?}");
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    // Traced along q: one row per located flip, the 2-impact orbit among them at each q.
+    let out = support::valve(&[
+        "homoclinic",
+        "--param",
+        "delta",
+        "--from",
+        "20",
+        "--to",
+        "21.2",
+        "--n",
+        "13",
+        "--along",
+        "q",
+        "--along-from",
+        "0.005",
+        "--along-to",
+        "0.05",
+        "--along-n",
+        "2",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{out:?}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let two: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(1) == Some("2"))
+        .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(two.len(), 2, "{text}");
+    // δ* falls as q grows (20.135 at q = 0.05).
+    assert!(
+        two[0] > two[1] && (two[1] - 20.1352).abs() < 1e-3,
+        "{two:?}"
+    );
+}
+
+#[test]
+fn valve_homoclinic_refuses_a_sphere_that_reaches_the_seat() {
+    let out = support::valve(&[
+        "homoclinic",
+        "--from",
+        "20",
+        "--to",
+        "21",
+        "--radius",
+        "1.2",
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{out:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("reaches the seat"), "{err}");
 }
