@@ -17,6 +17,14 @@ pub fn impact<const N: usize>(r: f64, y: &State<N>) -> State<N> {
     out
 }
 
+/// The inverse of [`impact`]: the pre-impact state of a post-impact one (velocity `−v/r`), for
+/// orbits run backwards in time.
+pub fn inverse_impact<const N: usize>(r: f64, y: &State<N>) -> State<N> {
+    let mut out = *y;
+    out[VELOCITY] = -y[VELOCITY] / r;
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -29,5 +37,12 @@ mod tests {
         assert!((g - w_form).amax() < 1e-16);
         assert_eq!(g[VELOCITY], 0.8 * 0.3);
         assert_eq!((g[0], g[2]), (y[0], y[2]));
+    }
+
+    #[test]
+    fn the_inverse_impact_undoes_the_impact() {
+        let y = State::<3>::new(0.0, -0.3, 9.9);
+        let back = inverse_impact(0.8, &impact(0.8, &y));
+        assert!((back - y).amax() < 1e-16, "{back:?}");
     }
 }

@@ -6,7 +6,7 @@
 use nalgebra::Matrix3;
 
 use crate::model::{
-    DomainError, ReliefValve, State, bypass::Bypass, bypass::BypassVerdict, flight,
+    DomainError, ReliefValve, State, bypass::Bypass, bypass::BypassVerdict, flight, impact,
 };
 use crate::sim::HybridModel;
 
@@ -151,11 +151,11 @@ impl HybridModel<4> for Reversed {
     }
 
     fn impact(&self, s: &State<4>) -> State<4> {
-        // Backward speed w = −y2 < 0 arriving; the pre-impact forward velocity is −y2/r, so the
-        // backward speed leaving is −w/r.
-        let mut y = Self::physical(s);
-        y[1] = -y[1] / self.valve.params.r;
-        self.lift(y)
+        // Arriving backwards at a post-impact state: the pre-impact one continues backwards.
+        self.lift(impact::inverse_impact(
+            self.valve.params.r,
+            &Self::physical(s),
+        ))
     }
 
     fn bypass(&self, _s: &State<4>) -> BypassVerdict<4> {

@@ -21,7 +21,7 @@ use serde::Serialize;
 use super::poincare::AnalysisError;
 use crate::model::{ReliefValve, State, ValveParams};
 use crate::sim::{Crossing, ImpactPolicy, Mode, Observer, Section, SimOptions, Simulator};
-use curve::{Chart, Nearest, nearest};
+use curve::{Chart, Nearest, nearest, winding_number};
 use eigen::Eigenbasis;
 use lifted::{Form, Forward, Reversed};
 
@@ -193,9 +193,13 @@ pub struct Returns {
     pub points: Vec<(f64, f64, f64)>,
     /// Angles whose trajectories did not come back.
     pub lost: usize,
-    /// The stable point's signed distance from the curve (None: fewer than two returns, or
-    /// the curve is broken into pieces near it).
+    /// The stable point's signed distance from the nearest unbroken piece of the curve (None:
+    /// fewer than two returns).
     pub nearest: Option<Nearest>,
+    /// When the window is the whole circle and every trajectory came back, the curve is closed
+    /// and this is its winding number about the stable point (in the chart), which changes by
+    /// one where the curve passes through it.
+    pub winding: Option<i32>,
 }
 
 /// Chords further than this (in ρ) from the stable point are never refined.
@@ -267,10 +271,18 @@ pub fn returns_near(
         }
     }
     finish(&mut run, &mut best);
+    let closed = lost == 0 && 2.0 * width >= std::f64::consts::TAU;
+    let winding = if closed {
+        let curve: Vec<(f64, f64)> = kept.iter().map(|p| (p.1, p.2)).collect();
+        winding_number(&curve, (0.0, 0.0))
+    } else {
+        None
+    };
     Ok(Returns {
         stable_point: which,
         points: kept,
         lost,
         nearest: best,
+        winding,
     })
 }
