@@ -242,6 +242,25 @@ fn the_homoclinic_orbit_is_located_where_the_side_flips_and_the_returning_curve_
     let sphere_setup = SphereSetup::default();
     let basis = Eigenbasis::new(&at(0.01, star)).unwrap();
     let theta = branch.segments[2].unstable_angle(&basis, sphere_setup.circle);
+    // The orbit itself, forwards from that angle of the unstable circle: two impacts, no
+    // chatter or stick, then back to E (measured 3.7e-5 lift).
+    let lift = basis.centre[0];
+    let start = basis.unstable_point(theta, sphere_setup.circle * lift);
+    let valve = ReliefValve::new(at(0.01, star)).unwrap();
+    let mut sim = Simulator::new(valve, 0.0, start, SimOptions::default()).unwrap();
+    let mut events: Vec<Event<3>> = Vec::new();
+    let (mut far, mut closest) = (false, f64::INFINITY);
+    for k in 1..3000 {
+        sim.advance_to(0.005 * k as f64, &mut events).unwrap();
+        let d = (sim.state() - basis.centre).norm() / lift;
+        far |= d > 1.0;
+        if far {
+            closest = closest.min(d);
+        }
+    }
+    let kinds: Vec<EventKind> = events.iter().map(|e| e.kind).collect();
+    assert_eq!(kinds, [EventKind::Impact, EventKind::Impact]);
+    assert!(closest < 1e-3, "{closest:e}");
     let signed = |delta: f64| {
         let sphere = Sphere::new(&at(0.01, delta), &sphere_setup).unwrap();
         let r = returns_near(&sphere, 0, theta, 1e-4, 41, 0.02).unwrap();
