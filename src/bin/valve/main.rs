@@ -52,7 +52,8 @@ enum Command {
     Map(map::MapArgs),
     /// Continuation of a periodic orbit in one parameter: stability and special points.
     Continue(continue_::ContinueArgs),
-    /// Search for the Shilnikov homoclinic orbit: manifolds of the equilibrium on a sphere.
+    /// Locate the Shilnikov homoclinic orbits of the equilibrium (its stable manifold run
+    /// backwards through the seat), and trace them in a second parameter.
     Homoclinic(homoclinic::HomoclinicArgs),
     /// Regime map over a grid of two parameters (chatter, periodic, chaotic, ...), in parallel.
     Regimes(regimes::RegimesArgs),
