@@ -102,6 +102,9 @@ pub struct SpecialPoint {
     /// False for a multiplier that jumps across ±1 at a grazing instead of passing through it.
     pub smooth: bool,
     pub detail: String,
+    /// For a grazing crossed on fixed itineraries: the impacts per period before and after.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub impacts: Option<[u64; 2]>,
     /// The branch point at the end of the bracket nearer the start of the branch.
     pub point: BranchPoint,
 }
@@ -532,6 +535,7 @@ fn special(
             Some(f) => format!("{detail}; {f}"),
             None => detail,
         },
+        impacts: None,
         point,
     }
 }

@@ -11,6 +11,8 @@
 
 pub mod branch;
 pub mod floquet;
+pub mod grazing;
+pub mod itinerary;
 pub mod section_map;
 pub mod shooting;
 pub mod two_param;
