@@ -1,12 +1,19 @@
-//! Continuation across grazings on fixed impact itineraries (issue 10).
+//! Continuation across grazings on fixed impact itineraries (issue 10): the branch crosses the
+//! grazings where the number of impacts per period changes, each located and the itineraries
+//! agreeing there, its stable orbits are the simulator's, and the restricted map's Jacobian is
+//! its derivative.
 
+use nalgebra::{Vector2, Vector4};
 use relief_valve::analysis::bifurcation::Param;
-use relief_valve::analysis::continuation::branch::Settings;
-use relief_valve::analysis::continuation::grazing::{ItineraryBranch, continue_through_grazings};
+use relief_valve::analysis::continuation::branch::{Settings, SpecialKind, Stop};
+use relief_valve::analysis::continuation::grazing::{ItineraryBranch, continue_from};
+use relief_valve::analysis::continuation::itinerary::{Feature, FeatureKind};
 use relief_valve::analysis::continuation::section_map::MapSetup;
 use relief_valve::analysis::continuation::shooting::{NewtonOptions, attractor, fixed_point};
+use relief_valve::analysis::map::section_map;
 use relief_valve::model::ValveParams;
 use relief_valve::sim::SimOptions;
+use relief_valve::solver::Tolerances;
 
 const SECTION: f64 = 9.7;
 
@@ -24,65 +31,169 @@ fn setup(q: f64) -> MapSetup {
     }
 }
 
-fn through(from: f64, to: f64, settings: Settings) -> (MapSetup, ItineraryBranch) {
+fn settings(from: f64, to: f64) -> Settings {
+    Settings {
+        step: 3e-8,
+        step_max: 3e-7,
+        step_min: 1e-13,
+        max_points: 20_000,
+        ..Settings::for_interval(from, to)
+    }
+}
+
+/// The branch from the attractor at `from`, across the grazings towards `to`.
+fn across(from: f64, to: f64) -> (Option<usize>, ItineraryBranch) {
     let s = setup(from);
     let (x0, period) = attractor(&s, 300, 16, 1e-7, 8).unwrap();
     assert_eq!(period, 1);
     let start = fixed_point(&s, x0, &NewtonOptions::default()).unwrap();
-    let _ = to;
-    let b = continue_through_grazings(&s, start.x, &settings).unwrap();
-    (s, b)
+    let (plain, b) = continue_from(&s, &start, &settings(from, to)).unwrap();
+    (plain.map(|p| p.points.len()), b)
+}
+
+/// Each grazing located to 1e-10 in q, with the two itineraries' section points agreeing there
+/// and the impacts per period changing by one.
+fn check_grazings(b: &ItineraryBranch) {
+    for (c, s) in b
+        .crossings
+        .iter()
+        .zip(b.branch.special.iter().filter(|s| s.kind == SpecialKind::Grazing))
+    {
+        assert!(s.located, "{}", s.detail);
+        assert!(c.bracket[1] - c.bracket[0] <= 1e-10 + 1e-18, "{:?}", c.bracket);
+        assert!(c.bracket[0] <= c.value && c.value <= c.bracket[1]);
+        assert!(c.newton_step <= 1e-10, "{}", c.newton_step);
+        assert!(c.itinerary_gap <= 1e-9, "{}", c.itinerary_gap);
+        assert_eq!(c.impacts[0], c.impacts[1] + 1, "{:?}", c.impacts);
+        assert_eq!(s.impacts, Some(c.impacts));
+    }
+}
+
+/// The plain simulator from `x` (perturbed) after `returns` returns.
+fn simulate(q: f64, x: Vector2<f64>, returns: usize) -> Vector2<f64> {
+    let s = setup(q);
+    let mut y = x;
+    for _ in 0..returns {
+        let p = section_map(&s.params, &s.sim, SECTION, y[0], y[1]).unwrap();
+        y = Vector2::new(p.lift, p.velocity);
+    }
+    y
 }
 
 #[test]
-#[ignore]
-fn explore() {
-    let from: f64 = std::env::var("FROM")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(0.0201);
-    let to: f64 = std::env::var("TO")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(0.02013);
-    let mut settings = Settings::for_interval(from, to);
-    settings.step = 3e-8;
-    settings.step_max = std::env::var("HMAX")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(3e-8);
-    settings.max_points = 20000;
-    settings.step_min = 1e-13;
-    let (_, b) = through(from, to, settings);
-    let every: usize = std::env::var("EVERY")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(1);
-    for (i, p) in b.branch.points.iter().enumerate() {
-        let f = b.features[i];
-        let changed = i > 0 && b.features[i - 1] != f;
-        if i % every == 0 || changed || i + 1 == b.branch.points.len() {
-            println!(
-                "{:4} q {:.12} x ({:.9}, {:.9}) mu {:.4} imp {:?} slow {:.2e} {:?} {} tau {:.6e} g {:.3e} step {:.2e}",
-                p.index,
-                p.value,
-                p.lift,
-                p.velocity,
-                p.multipliers[0][0],
-                p.impacts,
-                p.min_impact_speed,
-                f.kind,
-                f.before,
-                b.taus[i],
-                b.tests[i],
-                p.step
-            );
+fn the_branch_from_0_0201_crosses_the_grazings_to_the_interval_end() {
+    let (plain, b) = across(0.0201, 0.0202);
+    assert_eq!(plain, None);
+    assert_eq!(b.branch.stop, Stop::ReachedEnd, "{:?}", b.branch.stop);
+    // Measured: 42 → 41 → 40 → 39 → 38, each a nonsmooth fold followed by a saddle-node.
+    assert!(b.crossings.len() >= 4, "{} grazings", b.crossings.len());
+    check_grazings(&b);
+    let counts: Vec<u64> = b.crossings.iter().map(|c| c.impacts[0]).collect();
+    assert_eq!(counts, vec![42, 41, 40, 39]);
+    assert!(b.crossings.iter().all(|c| c.turns_back));
+    // Between two grazings the orbit passes a saddle-node and is stable until a period
+    // doubling: the most stable point of each piece is the simulator's attractor (started off
+    // it by 1e-7, it comes back to within 1e-9).
+    let mut compared = 0;
+    for w in b.crossings.windows(2) {
+        let (lo, hi) = (w[0].value.min(w[1].value), w[0].value.max(w[1].value));
+        let piece: Vec<_> = b
+            .branch
+            .points
+            .iter()
+            .zip(&b.features)
+            .filter(|(p, f)| {
+                p.stable && p.value > lo - 1e-5 && p.value < hi && f.kind == FeatureKind::Plain
+            })
+            .collect();
+        let Some((best, _)) = piece.into_iter().min_by(|a, c| {
+            let m = |p: &relief_valve::analysis::continuation::branch::BranchPoint| {
+                p.multipliers[0][0].hypot(p.multipliers[0][1])
+            };
+            m(a.0).total_cmp(&m(c.0))
+        }) else {
+            continue;
+        };
+        let x = Vector2::new(best.lift, best.velocity);
+        let mu = best.multipliers[0][0].hypot(best.multipliers[0][1]);
+        let n = ((1e-12f64).ln() / mu.ln()).ceil().clamp(5.0, 400.0) as usize;
+        let back = simulate(best.value, x + Vector2::new(1e-7, 0.0), n);
+        assert!(
+            (back - x).amax() < 1e-9,
+            "q = {}: |mu| {mu}, after {n} returns {:e} off",
+            best.value,
+            (back - x).amax()
+        );
+        compared += 1;
+    }
+    assert!(compared >= 3, "{compared} stable pieces compared");
+}
+
+#[test]
+fn the_branch_from_0_0195_crosses_the_border_and_then_the_grazings() {
+    let (plain, b) = across(0.0195, 0.0201);
+    // The plain branch takes complete chatter and the border; the itineraries take over where
+    // it was lost just past the border.
+    assert!(plain.unwrap() > 100);
+    assert!(b.crossings.len() >= 5, "{} grazings", b.crossings.len());
+    check_grazings(&b);
+    // Measured: 60 → 59 → … → 53 from q = 0.0200568, then lost at q = 0.0200600776 at the
+    // hairpin of a saddle-node (the two sides 1e-9 apart in the section): not at a grazing.
+    match &b.branch.stop {
+        Stop::ReachedEnd => {}
+        Stop::Failed { reason } => assert!(!reason.contains("at the grazing"), "{reason}"),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Central differences of `F(u)` in each unknown against `∂F/∂u`: the relative error per
+/// column (to the column's largest entry).
+fn jacobian_errors(s: &MapSetup, f: &Feature, u: Vector4<f64>) -> [f64; 4] {
+    let v = s.eval_itinerary(f, &u).unwrap();
+    // Converged steps (1e-8 and 1e-10 in x give the same differences to 2e-6).
+    let steps = [1e-9, 1e-9, 1e-9, 1e-11];
+    let mut out = [0.0; 4];
+    for (k, &h) in steps.iter().enumerate() {
+        let mut up = u;
+        let mut down = u;
+        up[k] += h;
+        down[k] -= h;
+        let fu = s.eval_itinerary(f, &up).unwrap().residual;
+        let fd = s.eval_itinerary(f, &down).unwrap().residual;
+        let fd_col = (fu - fd) / (2.0 * h);
+        let col = v.jac.column(k).into_owned();
+        out[k] = (fd_col - col).amax() / col.amax().max(1e-300);
+    }
+    out
+}
+
+#[test]
+fn the_fixed_itinerary_map_jacobian_matches_central_differences() {
+    // The first grazing of the branch from 0.0201 (42 → 41 impacts), and both itineraries at
+    // it and 1e-9 to either side in q: admissible on one side, virtual on the other.
+    let (_, b) = across(0.0201, 0.020118);
+    let c = &b.crossings[0];
+    let fine = SimOptions {
+        tolerances: Tolerances {
+            rtol: 1e-13,
+            atol: 1e-15,
+        },
+        ..SimOptions::default()
+    };
+    let s = MapSetup {
+        sim: fine,
+        ..setup(c.value)
+    };
+    for f in [c.before, c.after] {
+        for dq in [-1e-9, 0.0, 1e-9] {
+            let u = Vector4::new(c.lift, c.velocity, c.tau, c.value + dq);
+            let e = jacobian_errors(&s, &f, u);
+            println!("{:?} dq {dq:e}: relative errors {e:?}", f.kind);
+            // In the section point and the parameter; the τ column is measured (see the
+            // docs: its differences are limited by the lift's rounding near the seat).
+            for k in [0, 1, 3] {
+                assert!(e[k] < 1e-6, "{:?} dq {dq:e} column {k}: {e:?}", f.kind);
+            }
         }
     }
-    for s in &b.branch.special {
-        println!(
-            "{:?} {} {:?} located {} {}",
-            s.kind, s.value, s.bracket, s.located, s.detail
-        );
-    }
-    println!(
-        "{:?}\n{:?}\nevals {}",
-        b.branch.stop, b.branch.warnings, b.branch.evaluations
-    );
 }

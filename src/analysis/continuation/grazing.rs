@@ -204,10 +204,10 @@ impl Tracker<'_> {
                 .min_by(|x, y| x.1.1.abs().total_cmp(&y.1.1.abs()))
                 .map(|(i, _)| i)
         };
+        // The impact's time since the start, and the flight after it.
         let times = |v: &ItineraryValue, j: usize| {
-            let before = if j == 0 { 0.0 } else { v.impact_log[j - 1].0 };
             let after = v.impact_log.get(j + 1).map_or(v.time, |x| x.0);
-            (v.impact_log[j].0 - before, after - v.impact_log[j].0)
+            (v.impact_log[j].0, after - v.impact_log[j].0)
         };
         let (kind, j, (tau, next)) = if nb + 1 == na {
             let j =
@@ -269,6 +269,10 @@ fn point_of(n: &Node, index: usize, step: f64) -> BranchPoint {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct GrazingCrossing {
     pub value: f64,
+    /// The grazing orbit: its section point and the time `τ` of the grazing flight.
+    pub lift: f64,
+    pub velocity: f64,
+    pub tau: f64,
     /// The last Newton step in the parameter and the verified bracket of the sign change.
     pub newton_step: f64,
     pub bracket: [f64; 2],
@@ -365,12 +369,26 @@ pub fn continue_through_grazings(
                         &Vector4::new(0.0, 0.0, 0.0, node.tangent[3]),
                     ) {
                         Ok(n) => {
-                            let t = Vector4::new(
-                                node.tangent[0],
-                                node.tangent[1],
-                                0.0,
-                                node.tangent[3],
-                            );
+                            // Oriented along the chord in (x, p) from the point before: past
+                            // the merger the skip's (x, p) retrace the branch (τ's two roots
+                            // meet there), and its tangent is mostly τ's.
+                            let t = match points.len() {
+                                n if n >= 2 => {
+                                    let b = &points[n - 2];
+                                    Vector4::new(
+                                        node.u[0] - b.lift,
+                                        node.u[1] - b.velocity,
+                                        0.0,
+                                        node.u[3] - b.value,
+                                    )
+                                }
+                                _ => Vector4::new(
+                                    node.tangent[0],
+                                    node.tangent[1],
+                                    0.0,
+                                    node.tangent[3],
+                                ),
+                            };
                             node = Node {
                                 tangent: tangent(&n.value, &t),
                                 ..n
@@ -523,7 +541,7 @@ fn cross(
     warnings: &mut Vec<String>,
 ) -> Result<(Node, Node, GrazingCrossing, SpecialPoint), ContinuationError> {
     let (g, newton_step) = tracker.grazing(a, b)?;
-    let [lo, hi] = tracker.bracket(&g, 0.5 * settings.locate_tolerance)?;
+    let [lo, hi] = tracker.bracket(&g, 0.4 * settings.locate_tolerance)?;
     let verified = a.feature.admissible(lo.value.test) != a.feature.admissible(hi.value.test);
     let after_feature = a.feature.switched();
     let other = tracker.eval(&after_feature, &g.u)?;
@@ -570,6 +588,9 @@ fn cross(
     let mu_after = multipliers(&after.value.jac_x)[0];
     let crossing = GrazingCrossing {
         value: g.u[3],
+        lift: g.u[0],
+        velocity: g.u[1],
+        tau: g.u[2] / TAU_WEIGHT,
         newton_step,
         bracket: [lo.u[3], hi.u[3]],
         itinerary_gap: gap,
@@ -660,4 +681,51 @@ fn locate_smooth(
         impacts: None,
         point,
     }
+}
+
+/// A branch from a start that may lie in complete chatter: the plain branch (exact there: the
+/// stick side forgets its start) up to the border, then from its first point past the border
+/// across the grazings. The plain part is `None` when the start is already past the border.
+pub fn continue_from(
+    setup: &MapSetup,
+    start: &super::shooting::FixedPoint,
+    settings: &Settings,
+) -> Result<(Option<Branch>, ItineraryBranch), ContinuationError> {
+    if start.map.complete_chatters == 0 {
+        return Ok((None, continue_through_grazings(setup, start.x, settings)?));
+    }
+    let plain = super::branch::continue_branch(setup, start, settings, None)?;
+    let border = plain
+        .special
+        .iter()
+        .find(|s| s.kind == SpecialKind::Border)
+        .ok_or_else(|| {
+            ContinuationError::Invalid(format!(
+                "the plain branch from complete chatter ended ({:?}) before the border",
+                plain.stop
+            ))
+        })?;
+    // Where the plain branch was lost past the border (at a grazing it could not step
+    // across), or else its first point past the border: just past the border the grazings
+    // accumulate (the chatter's last flights skim the seat by 1e-15), and the plain branch
+    // already steps across them there.
+    let lost = matches!(plain.stop, Stop::Failed { .. });
+    let mut past_border = plain
+        .points
+        .iter()
+        .filter(|p| p.index > border.point.index && !p.complete_chatter);
+    let past = if lost { past_border.last() } else { past_border.next() };
+    let past = past
+        .ok_or_else(|| {
+            ContinuationError::Invalid(format!(
+                "no point of the plain branch past the border at {} ({:?})",
+                border.value, plain.stop
+            ))
+        })?;
+    let rest = continue_through_grazings(
+        &setup.at(past.value),
+        Vector2::new(past.lift, past.velocity),
+        settings,
+    )?;
+    Ok((Some(plain), rest))
 }

@@ -2,8 +2,8 @@
 //! (the thesis's toolbox holds the number of segments fixed along a piece of branch).
 //!
 //! One flight of the orbit is special, the one after the `before`-th ordinary impact of the
-//! run (the 0-th: the start on the section). It is integrated ignoring the seat for an unknown
-//! time `τ`, with one more equation `h(y(τ)) = 0`:
+//! run (the 0-th: the start on the section). It is integrated ignoring the seat up to an
+//! unknown time `τ` (since the start on the section), with one more equation `h(y(τ)) = 0`:
 //! - [`Touch`](FeatureKind::Touch): the flight ends in an impact at `τ`, `h = y1`; the test
 //!   function is the incoming velocity `g = y2(τ)`, admissible while `g ≤ 0` (past the grazing
 //!   the flight first dips below the seat and is reset on its way up: a virtual orbit);
@@ -320,8 +320,10 @@ impl MapSetup {
                     )));
                 }
             }
+            // τ is the time since the start on the section, not since the impact before: the
+            // sensitivity carried is at fixed times, and that impact's time depends on x.
             let t_a = sim.time();
-            let s_b = virtual_flight(model, &options, t_a, sim.state(), u[2])?;
+            let s_b = virtual_flight(model, &options, t_a, sim.state(), u[2] - t_a)?;
             let (w, m_b) = split(&s_b);
             let f_w = flight::flight_field(&setup.params, &w);
             let row =
@@ -340,7 +342,7 @@ impl MapSetup {
                     w[LIFT],
                 ),
             };
-            let t_feature = t_a + u[2];
+            let t_feature = u[2];
             // The impact at a fixed time: the reset alone, no saltation (τ carries the timing).
             let (y_plus, m_plus, tau_plus) = if feature.kind == FeatureKind::Touch {
                 let r = setup.params.r;

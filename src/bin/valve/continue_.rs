@@ -11,6 +11,7 @@ use relief_valve::analysis::bifurcation::Param;
 use relief_valve::analysis::continuation::branch::{
     Branch, BranchPoint, Settings, SpecialKind, Stop, continue_branch, doubled_start,
 };
+use relief_valve::analysis::continuation::grazing::continue_from;
 use relief_valve::analysis::continuation::section_map::MapSetup;
 use relief_valve::analysis::continuation::shooting::{attractor, fixed_point};
 use relief_valve::analysis::continuation::two_param::{border_curve, period_doubling_curve};
@@ -92,6 +93,12 @@ pub struct ContinueArgs {
     /// Print the special points as a JSON list instead of the summary.
     #[arg(long)]
     pub json: bool,
+    /// Continue across grazings on fixed impact itineraries (the number of impacts per period
+    /// changes along the branch; each grazing located and reported with the impacts before
+    /// and after). A start in complete chatter is continued by the plain branch to the border
+    /// first. No branch switching at period doublings.
+    #[arg(long)]
+    pub through_grazings: bool,
     /// Follow a special point in a second parameter instead: the border q_c or the first
     /// period doubling q_PD, located in q (in --from..--to at the first value) at each value.
     #[arg(long, value_enum)]
@@ -156,6 +163,10 @@ pub fn branches(args: &ContinueArgs) -> CliResult<Vec<Branch>> {
     };
     setup.returns = args.period.unwrap_or(detected);
     let start = fixed_point(&setup, x0, &settings.newton).map_err(|e| CliError(e.to_string()))?;
+    if args.through_grazings {
+        let (plain, across) = continue_from(&setup, &start, &settings)?;
+        return Ok(plain.into_iter().chain([across.branch]).collect());
+    }
     let first = continue_branch(&setup, &start, &settings, None)?;
     let mut out = vec![first];
     let mut frontier = 0;
@@ -301,7 +312,31 @@ fn plot(branches: &[Branch]) -> CliResult<String> {
             (a.min(x), b.max(x))
         });
     stability = stability.with(Series::new(Style::Thin, vec![(lo, 1.0), (hi, 1.0)]));
-    render_svg(&[lift, stability], 900, 800).map_err(CliError)
+    let crossed: Vec<(f64, f64)> = branches
+        .iter()
+        .flat_map(|b| b.special.iter())
+        .filter_map(|s| s.impacts.map(|i| (s.value, i[0] as f64)))
+        .collect();
+    if crossed.is_empty() {
+        return render_svg(&[lift, stability], 900, 800).map_err(CliError);
+    }
+    // Across grazings: the impacts per period along the branch, each grazing marked.
+    let mut impacts = Panel::new("Impacts per period along the branch", name, "impacts");
+    for branch in branches {
+        impacts = impacts.with(
+            Series::new(
+                Style::Line,
+                branch
+                    .points
+                    .iter()
+                    .map(|p| (p.value, p.impacts.iter().sum::<u64>() as f64))
+                    .collect(),
+            )
+            .labelled(format!("period {}", branch.returns)),
+        );
+    }
+    impacts = impacts.with(Series::new(Style::Markers, crossed).labelled("grazing"));
+    render_svg(&[lift, stability, impacts], 900, 1200).map_err(CliError)
 }
 
 /// `--two-param`: the curve of the border or of the first period doubling.
@@ -421,6 +456,7 @@ pub fn run(args: &ContinueArgs) -> CliResult {
                 "lift": s.point.lift,
                 "velocity": s.point.velocity,
                 "detail": s.detail,
+                "impacts": s.impacts,
             })
         })
         .collect();
