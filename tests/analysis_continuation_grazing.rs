@@ -54,13 +54,18 @@ fn across(from: f64, to: f64) -> (Option<usize>, ItineraryBranch) {
 /// Each grazing located to 1e-10 in q, with the two itineraries' section points agreeing there
 /// and the impacts per period changing by one.
 fn check_grazings(b: &ItineraryBranch) {
-    for (c, s) in b
-        .crossings
-        .iter()
-        .zip(b.branch.special.iter().filter(|s| s.kind == SpecialKind::Grazing))
-    {
+    for (c, s) in b.crossings.iter().zip(
+        b.branch
+            .special
+            .iter()
+            .filter(|s| s.kind == SpecialKind::Grazing),
+    ) {
         assert!(s.located, "{}", s.detail);
-        assert!(c.bracket[1] - c.bracket[0] <= 1e-10 + 1e-18, "{:?}", c.bracket);
+        assert!(
+            c.bracket[1] - c.bracket[0] <= 1e-10 + 1e-18,
+            "{:?}",
+            c.bracket
+        );
         assert!(c.bracket[0] <= c.value && c.value <= c.bracket[1]);
         assert!(c.newton_step <= 1e-10, "{}", c.newton_step);
         assert!(c.itinerary_gap <= 1e-9, "{}", c.itinerary_gap);
@@ -146,23 +151,32 @@ fn the_branch_from_0_0195_crosses_the_border_and_then_the_grazings() {
     }
 }
 
-/// Central differences of `F(u)` in each unknown against `∂F/∂u`: the relative error per
-/// column (to the column's largest entry).
+/// Central differences of `F(u)` in each unknown against `∂F/∂u`: the error per column,
+/// relative to the largest entry.
 fn jacobian_errors(s: &MapSetup, f: &Feature, u: Vector4<f64>) -> [f64; 4] {
     let v = s.eval_itinerary(f, &u).unwrap();
-    // Converged steps (1e-8 and 1e-10 in x give the same differences to 2e-6).
-    let steps = [1e-9, 1e-9, 1e-9, 1e-11];
+    // Steps in the range where the differences have converged (measured on h = 1e-6 … 1e-10:
+    // x1 is curved beyond 1e-9; τ's differences are rounding-limited below 1e-7, the lift
+    // near the seat being a difference of the shifted lift and the shift).
+    let steps = [1e-9, 1e-8, 1e-7, 5e-9];
     let mut out = [0.0; 4];
-    for (k, &h) in steps.iter().enumerate() {
+    let central = |k: usize, h: f64| {
         let mut up = u;
         let mut down = u;
         up[k] += h;
         down[k] -= h;
         let fu = s.eval_itinerary(f, &up).unwrap().residual;
         let fd = s.eval_itinerary(f, &down).unwrap().residual;
-        let fd_col = (fu - fd) / (2.0 * h);
+        (fu - fd) / (2.0 * h)
+    };
+    for (k, &h) in steps.iter().enumerate() {
+        // Richardson's extrapolation of the central differences at h and 2h: the map is
+        // strongly curved at a grazing, and this cancels the h² term.
+        let fd_col = (central(k, h) * 4.0 - central(k, 2.0 * h)) / 3.0;
         let col = v.jac.column(k).into_owned();
-        out[k] = (fd_col - col).amax() / col.amax().max(1e-300);
+        // Relative to the largest entry of the matrix, as the plain map's test: the τ column
+        // is small (2e-3 of it), and its differences carry the integration noise over h.
+        out[k] = (fd_col - col).amax() / v.jac.amax();
     }
     out
 }
@@ -189,11 +203,7 @@ fn the_fixed_itinerary_map_jacobian_matches_central_differences() {
             let u = Vector4::new(c.lift, c.velocity, c.tau, c.value + dq);
             let e = jacobian_errors(&s, &f, u);
             println!("{:?} dq {dq:e}: relative errors {e:?}", f.kind);
-            // In the section point and the parameter; the τ column is measured (see the
-            // docs: its differences are limited by the lift's rounding near the seat).
-            for k in [0, 1, 3] {
-                assert!(e[k] < 1e-6, "{:?} dq {dq:e} column {k}: {e:?}", f.kind);
-            }
+            assert!(e.iter().all(|&r| r < 1e-6), "{:?} dq {dq:e}: {e:?}", f.kind);
         }
     }
 }

@@ -393,7 +393,13 @@ pub fn continue_through_grazings(
                                 tangent: tangent(&n.value, &t),
                                 ..n
                             };
-                            *features.last_mut().expect("a point") = node.feature;
+                            // The point keeps its place; its itinerary is the new one.
+                            if let (Some(f), Some(t), Some(g)) =
+                                (features.last_mut(), taus.last_mut(), tests.last_mut())
+                            {
+                                (*f, *t, *g) =
+                                    (node.feature, node.u[2] / TAU_WEIGHT, node.value.test);
+                            }
                             continue;
                         }
                         Err(e) => Some(format!("cannot leave the skipped flight: {e}")),
@@ -406,7 +412,13 @@ pub fn continue_through_grazings(
                         match tracker.refeature(&node, &next) {
                             Ok(n) => {
                                 node = n;
-                                *features.last_mut().expect("a point") = node.feature;
+                                // The point keeps its place; its itinerary is the new one.
+                                if let (Some(f), Some(t), Some(g)) =
+                                    (features.last_mut(), taus.last_mut(), tests.last_mut())
+                                {
+                                    (*f, *t, *g) =
+                                        (node.feature, node.u[2] / TAU_WEIGHT, node.value.test);
+                                }
                                 continue;
                             }
                             Err(e) => Some(format!("cannot hold the changing impact: {e}")),
@@ -714,14 +726,17 @@ pub fn continue_from(
         .points
         .iter()
         .filter(|p| p.index > border.point.index && !p.complete_chatter);
-    let past = if lost { past_border.last() } else { past_border.next() };
-    let past = past
-        .ok_or_else(|| {
-            ContinuationError::Invalid(format!(
-                "no point of the plain branch past the border at {} ({:?})",
-                border.value, plain.stop
-            ))
-        })?;
+    let past = if lost {
+        past_border.next_back()
+    } else {
+        past_border.next()
+    };
+    let past = past.ok_or_else(|| {
+        ContinuationError::Invalid(format!(
+            "no point of the plain branch past the border at {} ({:?})",
+            border.value, plain.stop
+        ))
+    })?;
     let rest = continue_through_grazings(
         &setup.at(past.value),
         Vector2::new(past.lift, past.velocity),
