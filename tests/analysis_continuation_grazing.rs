@@ -42,13 +42,13 @@ fn settings(from: f64, to: f64) -> Settings {
 }
 
 /// The branch from the attractor at `from`, across the grazings towards `to`.
-fn across(from: f64, to: f64) -> (Option<usize>, ItineraryBranch) {
+fn across(from: f64, to: f64) -> (Option<(usize, Stop)>, ItineraryBranch) {
     let s = setup(from);
     let (x0, period) = attractor(&s, 300, 16, 1e-7, 8).unwrap();
     assert_eq!(period, 1);
     let start = fixed_point(&s, x0, &NewtonOptions::default()).unwrap();
     let (plain, b) = continue_from(&s, &start, &settings(from, to)).unwrap();
-    (plain.map(|p| p.points.len()), b)
+    (plain.map(|p| (p.points.len(), p.stop)), b)
 }
 
 /// Each grazing located to 1e-10 in q, with the two itineraries' section points agreeing there
@@ -88,7 +88,7 @@ fn simulate(q: f64, x: Vector2<f64>, returns: usize) -> Vector2<f64> {
 #[test]
 fn the_branch_from_0_0201_crosses_the_grazings_to_the_interval_end() {
     let (plain, b) = across(0.0201, 0.0202);
-    assert_eq!(plain, None);
+    assert!(plain.is_none());
     assert_eq!(b.branch.stop, Stop::ReachedEnd, "{:?}", b.branch.stop);
     // Measured: 42 → 41 → 40 → 39 → 38, each a nonsmooth fold followed by a saddle-node.
     assert!(b.crossings.len() >= 4, "{} grazings", b.crossings.len());
@@ -123,6 +123,11 @@ fn the_branch_from_0_0201_crosses_the_grazings_to_the_interval_end() {
         let mu = best.multipliers[0][0].hypot(best.multipliers[0][1]);
         let n = ((1e-12f64).ln() / mu.ln()).ceil().clamp(5.0, 400.0) as usize;
         let back = simulate(best.value, x + Vector2::new(1e-7, 0.0), n);
+        println!(
+            "q = {:.10}: |mu| {mu:.3}, {n} returns, back to {:.1e}",
+            best.value,
+            (back - x).amax()
+        );
         assert!(
             (back - x).amax() < 1e-9,
             "q = {}: |mu| {mu}, after {n} returns {:e} off",
@@ -139,15 +144,24 @@ fn the_branch_from_0_0195_crosses_the_border_and_then_the_grazings() {
     let (plain, b) = across(0.0195, 0.0201);
     // The plain branch takes complete chatter and the border; the itineraries take over where
     // it was lost just past the border.
-    assert!(plain.unwrap() > 100);
+    let (points, stop) = plain.unwrap();
+    assert!(points > 100);
+    assert!(matches!(stop, Stop::HandedOver { .. }), "{stop:?}");
+    println!(
+        "{} grazings, {:?} → {:?}, stop {:?}",
+        b.crossings.len(),
+        b.crossings.first().map(|c| (c.value, c.impacts)),
+        b.crossings.last().map(|c| (c.value, c.impacts)),
+        b.branch.stop
+    );
     assert!(b.crossings.len() >= 5, "{} grazings", b.crossings.len());
     check_grazings(&b);
-    // Measured: 60 → 59 → … → 53 from q = 0.0200568, then lost at q = 0.0200600776 at the
-    // hairpin of a saddle-node (the two sides 1e-9 apart in the section): not at a grazing.
-    match &b.branch.stop {
-        Stop::ReachedEnd => {}
-        Stop::Failed { reason } => assert!(!reason.contains("at the grazing"), "{reason}"),
-        other => panic!("{other:?}"),
+    // Measured: the plain branch lost at q = 0.0200568467 (a grazing it cannot step across),
+    // then 60 → 59 → … → 43 impacts, one at a time, to the end of the interval.
+    assert_eq!(b.branch.stop, Stop::ReachedEnd, "{:?}", b.branch.stop);
+    assert!(b.crossings.len() >= 15, "{} grazings", b.crossings.len());
+    for w in b.crossings.windows(2) {
+        assert_eq!(w[1].impacts[0], w[0].impacts[1]);
     }
 }
 

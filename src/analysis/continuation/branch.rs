@@ -122,6 +122,11 @@ pub enum Stop {
     Failed {
         reason: String,
     },
+    /// Lost at a grazing past the border, where the branch across grazings took over from its
+    /// last point (`grazing::continue_from`): why the plain branch stopped.
+    HandedOver {
+        reason: String,
+    },
 }
 
 /// Step control, the interval, and the tolerances of a continuation.

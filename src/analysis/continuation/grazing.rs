@@ -706,7 +706,7 @@ pub fn continue_from(
     if start.map.complete_chatters == 0 {
         return Ok((None, continue_through_grazings(setup, start.x, settings)?));
     }
-    let plain = super::branch::continue_branch(setup, start, settings, None)?;
+    let mut plain = super::branch::continue_branch(setup, start, settings, None)?;
     let border = plain
         .special
         .iter()
@@ -742,5 +742,10 @@ pub fn continue_from(
         Vector2::new(past.lift, past.velocity),
         settings,
     )?;
+    if let Stop::Failed { reason } = &plain.stop {
+        plain.stop = Stop::HandedOver {
+            reason: reason.clone(),
+        };
+    }
     Ok((Some(plain), rest))
 }
