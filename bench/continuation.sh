@@ -21,3 +21,5 @@ print(f\"$name: {b['points']} points, {b['evaluations']} map evaluations, {t:.2f
 run "complete chatter, q 0.014 -> 0.020" --from 0.014 --to 0.020 --step 1e-4 --step-max 1e-4
 # Incomplete chatter above the border (42 impacts per return), through the first period doubling.
 run "incomplete chatter, q 0.0201 -> 0.020103" --from 0.0201 --to 0.020103 --step 3e-8 --step-max 3e-8
+# Across grazings on fixed itineraries (42 -> 38 impacts per period, four nonsmooth folds).
+run "across grazings, q 0.0201 -> 0.0202" --from 0.0201 --to 0.0202 --through-grazings --step 3e-8 --step-max 3e-7 --step-min 1e-13 --max-points 20000

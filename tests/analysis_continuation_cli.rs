@@ -53,6 +53,46 @@ fn continue_writes_the_branch_file_a_plot_and_the_special_points() {
 }
 
 #[test]
+fn continue_through_grazings_reports_each_grazing_with_its_impacts() {
+    let dir = scratch("grazings");
+    let svg = dir.join("grazings.svg");
+    let out = valve(&[
+        "continue",
+        "--from",
+        "0.0201",
+        "--to",
+        "0.02012",
+        "--through-grazings",
+        "--step",
+        "3e-8",
+        "--step-max",
+        "3e-7",
+        "--step-min",
+        "1e-13",
+        "--json",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{out:?}");
+    let special: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let grazings: Vec<&serde_json::Value> = special
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["kind"] == "grazing")
+        .collect();
+    // The 42nd impact vanishes at q = 0.0201176937 (measured; docs/reproducing-the-thesis.md).
+    assert!(!grazings.is_empty());
+    let g = grazings[0];
+    assert_eq!(g["located"], true);
+    assert_eq!(g["impacts"], serde_json::json!([42, 41]));
+    let b = g["bracket"].as_array().unwrap();
+    assert!(b[1].as_f64().unwrap() - b[0].as_f64().unwrap() <= 1e-10);
+    let plot = std::fs::read_to_string(&svg).unwrap();
+    assert!(plot.contains("Impacts per period along the branch"));
+}
+
+#[test]
 fn a_lost_branch_is_named_and_exits_with_status_1() {
     let out = valve(&[
         "continue",
