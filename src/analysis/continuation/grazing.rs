@@ -434,7 +434,7 @@ pub fn continue_through_grazings(
                     && !node.feature.admissible(next.value.test)
                 {
                     match cross(&mut tracker, &node, &next, settings, &mut warnings) {
-                        Ok((g, after, crossing, sp)) => {
+                        Ok((g, after, after_step, crossing, sp)) => {
                             special.push(SpecialPoint {
                                 point: point_of(&g, index, 0.0),
                                 ..sp
@@ -444,6 +444,11 @@ pub fn continue_through_grazings(
                             features.push(g.feature);
                             taus.push(g.u[2] / TAU_WEIGHT);
                             tests.push(g.value.test);
+                            // The first point on the new itinerary.
+                            points.push(point_of(&after, index + 2, after_step));
+                            features.push(after.feature);
+                            taus.push(after.u[2] / TAU_WEIGHT);
+                            tests.push(after.value.test);
                             node = after;
                             h = settings.step.min(h);
                             None
@@ -543,15 +548,15 @@ pub fn continue_through_grazings(
 }
 
 /// Locates the grazing between `a` and `b`, switches the itinerary there and takes the first
-/// admissible step on the new one. Returns the grazing orbit, the first point after it, the
-/// crossing and its special point.
+/// admissible step on the new one. Returns the grazing orbit, the first point after it and
+/// the step to it, the crossing and its special point.
 fn cross(
     tracker: &mut Tracker,
     a: &Node,
     b: &Node,
     settings: &Settings,
     warnings: &mut Vec<String>,
-) -> Result<(Node, Node, GrazingCrossing, SpecialPoint), ContinuationError> {
+) -> Result<(Node, Node, f64, GrazingCrossing, SpecialPoint), ContinuationError> {
     let (g, newton_step) = tracker.grazing(a, b)?;
     let [lo, hi] = tracker.bracket(&g, 0.4 * settings.locate_tolerance)?;
     let verified = a.feature.admissible(lo.value.test) != a.feature.admissible(hi.value.test);
@@ -562,16 +567,15 @@ fn cross(
     // On the new itinerary, along the same sense in the parameter first; a virtual first point
     // means the family turns back there.
     let t_new = tangent(&other, &Vector4::new(0.0, 0.0, 0.0, a.tangent[3]));
-    let mut h = settings.step;
     let mut result = None;
     let mut last_err = String::new();
     'outer: for sign in [1.0, -1.0] {
-        h = settings.step.max(h);
+        let mut h = settings.step;
         while h >= settings.step_min {
             let d = t_new * sign;
             match tracker.correct(&after_feature, &(g.u + d * h), &d) {
                 Ok(n) if after_feature.admissible(n.value.test) => {
-                    result = Some((n, sign < 0.0));
+                    result = Some((n, sign < 0.0, h));
                     break 'outer;
                 }
                 Ok(n) => {
@@ -585,7 +589,7 @@ fn cross(
             }
         }
     }
-    let (after, turns_back) = result.ok_or_else(|| {
+    let (after, turns_back, after_step) = result.ok_or_else(|| {
         ContinuationError::Invalid(format!(
             "no admissible orbit on the neighbouring itinerary: {last_err}"
         ))
@@ -639,7 +643,7 @@ fn cross(
         impacts: Some(crossing.impacts),
         point: point_of(&g, 0, 0.0),
     };
-    Ok((g, after, crossing, sp))
+    Ok((g, after, after_step, crossing, sp))
 }
 
 /// A saddle-node or period doubling on a piece of one itinerary, by bisection in arclength.
