@@ -137,6 +137,55 @@ fn the_branch_from_0_0201_crosses_the_grazings_to_the_interval_end() {
         compared += 1;
     }
     assert!(compared >= 3, "{compared} stable pieces compared");
+    // Just past each grazing the orbit on the new itinerary is admissible, so it is a periodic
+    // orbit of the simulator itself: one plain return from it comes back to it.
+    for c in &b.crossings {
+        let i = b
+            .branch
+            .points
+            .iter()
+            .position(|p| p.value == c.value && p.lift == c.lift)
+            .unwrap();
+        let p = &b.branch.points[i + 1];
+        assert_eq!(b.features[i + 1], c.after);
+        let x = Vector2::new(p.lift, p.velocity);
+        let once = simulate(p.value, x, 1);
+        println!(
+            "past {:.10}: q {:.10}, mu {:.4}, one return {:.1e} off",
+            c.value,
+            p.value,
+            p.multipliers[0][0],
+            (once - x).amax()
+        );
+        assert!((once - x).amax() < 1e-9, "{:e}", (once - x).amax());
+    }
+    // Where the skipped flight clears the seat most (its lowest lift largest), the unstable
+    // orbit is left at the rate of its multiplier.
+    let (far, _) = b
+        .branch
+        .points
+        .iter()
+        .zip(&b.tests)
+        .zip(&b.features)
+        .filter(|(_, f)| f.kind == FeatureKind::Skip)
+        .map(|(pt, _)| pt)
+        .max_by(|x, y| x.1.total_cmp(y.1))
+        .unwrap();
+    let x = Vector2::new(far.lift, far.velocity);
+    let mu = far.multipliers[0][0];
+    let n = 4;
+    let off = x + Vector2::new(1e-12, 0.0);
+    let d0 = (simulate(far.value, off, 1) - simulate(far.value, x, 1)).norm();
+    let dn = (simulate(far.value, off, n + 1) - simulate(far.value, x, n + 1)).norm();
+    let rate = (dn / d0).powf(1.0 / n as f64);
+    println!(
+        "q {:.10}: mu {mu:.4}, left at {rate:.4} per return",
+        far.value
+    );
+    assert!(
+        mu > 1.0 && (rate / mu - 1.0).abs() < 0.1,
+        "mu {mu}, rate {rate}"
+    );
 }
 
 #[test]
