@@ -7,7 +7,9 @@
 //! - [`shooting`]: Newton on `P^k(x) = x`, started from the forward attractor;
 //! - [`branch`]: pseudo-arclength continuation with step control, special points located on the
 //!   branch, and the switch onto the doubled orbit at a period doubling;
-//! - [`two_param`]: the border and the first period doubling followed in a second parameter.
+//! - [`two_param`]: the border and the first period doubling followed in a second parameter;
+//! - [`itinerary`]: the map restricted to a fixed impact itinerary, smooth across a grazing;
+//! - [`grazing`]: continuation across grazings, the itinerary switched at each.
 
 pub mod branch;
 pub mod floquet;
