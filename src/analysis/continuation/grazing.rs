@@ -222,6 +222,35 @@ impl Tracker<'_> {
                 "the impacts change by more than one between two points ({na} → {nb})"
             )));
         };
+        self.hold(a, kind, j, tau, next)
+    }
+
+    /// The same orbit as `a`, with its slowest impact held as a touch: where the plain map is
+    /// lost at a grazing it could not step across.
+    fn hold_slowest(&mut self, a: &Node) -> Result<Node, ContinuationError> {
+        let v = &a.value;
+        let j = v
+            .impact_log
+            .iter()
+            .enumerate()
+            .min_by(|x, y| x.1.1.abs().total_cmp(&y.1.1.abs()))
+            .map(|(i, _)| i)
+            .ok_or_else(|| ContinuationError::Invalid("no impact to hold".into()))?;
+        let after = v.impact_log.get(j + 1).map_or(v.time, |x| x.0);
+        let t = v.impact_log[j].0;
+        self.hold(a, FeatureKind::Touch, j, t, after - t)
+    }
+
+    /// `a` on the itinerary holding the flight after impact `j` (at `tau` since the start,
+    /// the next flight lasting `next`).
+    fn hold(
+        &mut self,
+        a: &Node,
+        kind: FeatureKind,
+        j: usize,
+        tau: f64,
+        next: f64,
+    ) -> Result<Node, ContinuationError> {
         let feature = Feature {
             kind,
             before: j,
@@ -326,6 +355,7 @@ pub fn continue_through_grazings(
     let beyond_end = |p: f64| (p - settings.to) * sense >= 0.0;
     let before_start = |p: f64| (p - settings.from) * sense < 0.0;
     let mut refeatured_at = usize::MAX;
+    let mut held_at = usize::MAX;
     let stop = loop {
         if points.len() >= settings.max_points {
             break Stop::MaxPoints;
@@ -510,6 +540,26 @@ pub fn continue_through_grazings(
         };
         if let Some(reason) = refused {
             h *= 0.5;
+            if h < settings.step_min && node.feature.kind == FeatureKind::Plain && held_at != index
+            {
+                // Lost on the plain map: at a grazing, whose slowest impact is to be held.
+                held_at = index;
+                if let Ok(n) = tracker.hold_slowest(&node) {
+                    warnings.push(format!(
+                        "the plain map was lost after point {index} ({parameter} = {:.12}): its \
+                         slowest impact ({:e}) is held from there ({reason})",
+                        node.u[3], node.value.min_impact_speed
+                    ));
+                    node = n;
+                    if let (Some(f), Some(t), Some(g)) =
+                        (features.last_mut(), taus.last_mut(), tests.last_mut())
+                    {
+                        (*f, *t, *g) = (node.feature, node.u[2] / TAU_WEIGHT, node.value.test);
+                    }
+                    h = settings.step;
+                    continue;
+                }
+            }
             if h < settings.step_min {
                 break Stop::Failed {
                     reason: format!(
