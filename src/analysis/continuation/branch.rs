@@ -102,6 +102,9 @@ pub struct SpecialPoint {
     /// False for a multiplier that jumps across ±1 at a grazing instead of passing through it.
     pub smooth: bool,
     pub detail: String,
+    /// For a grazing crossed on fixed itineraries: the impacts per period before and after.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub impacts: Option<[u64; 2]>,
     /// The branch point at the end of the bracket nearer the start of the branch.
     pub point: BranchPoint,
 }
@@ -117,6 +120,11 @@ pub enum Stop {
     MaxPoints,
     /// The corrector failed at the smallest step: the reason, the last good point kept.
     Failed {
+        reason: String,
+    },
+    /// Lost at a grazing past the border, where the branch across grazings took over from its
+    /// last point (`grazing::continue_from`): why the plain branch stopped.
+    HandedOver {
         reason: String,
     },
 }
@@ -532,6 +540,7 @@ fn special(
             Some(f) => format!("{detail}; {f}"),
             None => detail,
         },
+        impacts: None,
         point,
     }
 }

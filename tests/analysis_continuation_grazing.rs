@@ -1,0 +1,272 @@
+//! Continuation across grazings on fixed impact itineraries (issue 10): the branch crosses the
+//! grazings where the number of impacts per period changes, each located and the itineraries
+//! agreeing there, its stable orbits are the simulator's, and the restricted map's Jacobian is
+//! its derivative.
+
+use nalgebra::{Vector2, Vector4};
+use relief_valve::analysis::bifurcation::Param;
+use relief_valve::analysis::continuation::branch::{Settings, SpecialKind, Stop};
+use relief_valve::analysis::continuation::grazing::{ItineraryBranch, continue_from};
+use relief_valve::analysis::continuation::itinerary::{Feature, FeatureKind};
+use relief_valve::analysis::continuation::section_map::MapSetup;
+use relief_valve::analysis::continuation::shooting::{NewtonOptions, attractor, fixed_point};
+use relief_valve::analysis::map::section_map;
+use relief_valve::model::ValveParams;
+use relief_valve::sim::SimOptions;
+use relief_valve::solver::Tolerances;
+
+const SECTION: f64 = 9.7;
+
+fn setup(q: f64) -> MapSetup {
+    MapSetup {
+        params: ValveParams {
+            q,
+            ..ValveParams::default()
+        },
+        param: Param::Q,
+        section: SECTION,
+        returns: 1,
+        max_return_time: 50.0,
+        sim: SimOptions::default(),
+    }
+}
+
+fn settings(from: f64, to: f64) -> Settings {
+    Settings {
+        step: 3e-8,
+        step_max: 3e-7,
+        step_min: 1e-13,
+        max_points: 20_000,
+        ..Settings::for_interval(from, to)
+    }
+}
+
+/// The branch from the attractor at `from`, across the grazings towards `to`.
+fn across(from: f64, to: f64) -> (Option<(usize, Stop)>, ItineraryBranch) {
+    let s = setup(from);
+    let (x0, period) = attractor(&s, 300, 16, 1e-7, 8).unwrap();
+    assert_eq!(period, 1);
+    let start = fixed_point(&s, x0, &NewtonOptions::default()).unwrap();
+    let (plain, b) = continue_from(&s, &start, &settings(from, to)).unwrap();
+    (plain.map(|p| (p.points.len(), p.stop)), b)
+}
+
+/// Each grazing located to 1e-10 in q, with the two itineraries' section points agreeing there
+/// and the impacts per period changing by one.
+fn check_grazings(b: &ItineraryBranch) {
+    for (c, s) in b.crossings.iter().zip(
+        b.branch
+            .special
+            .iter()
+            .filter(|s| s.kind == SpecialKind::Grazing),
+    ) {
+        assert!(s.located, "{}", s.detail);
+        assert!(
+            c.bracket[1] - c.bracket[0] <= 1e-10 + 1e-18,
+            "{:?}",
+            c.bracket
+        );
+        assert!(c.bracket[0] <= c.value && c.value <= c.bracket[1]);
+        assert!(c.newton_step <= 1e-10, "{}", c.newton_step);
+        assert!(c.itinerary_gap <= 1e-9, "{}", c.itinerary_gap);
+        assert_eq!(c.impacts[0], c.impacts[1] + 1, "{:?}", c.impacts);
+        assert_eq!(s.impacts, Some(c.impacts));
+    }
+}
+
+/// The plain simulator from `x` (perturbed) after `returns` returns.
+fn simulate(q: f64, x: Vector2<f64>, returns: usize) -> Vector2<f64> {
+    let s = setup(q);
+    let mut y = x;
+    for _ in 0..returns {
+        let p = section_map(&s.params, &s.sim, SECTION, y[0], y[1]).unwrap();
+        y = Vector2::new(p.lift, p.velocity);
+    }
+    y
+}
+
+#[test]
+fn the_branch_from_0_0201_crosses_the_grazings_to_the_interval_end() {
+    let (plain, b) = across(0.0201, 0.0202);
+    assert!(plain.is_none());
+    assert_eq!(b.branch.stop, Stop::ReachedEnd, "{:?}", b.branch.stop);
+    // Measured: 42 → 41 → 40 → 39 → 38, each a nonsmooth fold followed by a saddle-node.
+    assert!(b.crossings.len() >= 4, "{} grazings", b.crossings.len());
+    check_grazings(&b);
+    let counts: Vec<u64> = b.crossings.iter().map(|c| c.impacts[0]).collect();
+    assert_eq!(counts, vec![42, 41, 40, 39]);
+    assert!(b.crossings.iter().all(|c| c.turns_back));
+    // Between two grazings the orbit passes a saddle-node and is stable until a period
+    // doubling: the most stable point of each piece is the simulator's attractor (started off
+    // it by 1e-7, it comes back to within 1e-9).
+    let mut compared = 0;
+    for w in b.crossings.windows(2) {
+        let (lo, hi) = (w[0].value.min(w[1].value), w[0].value.max(w[1].value));
+        let piece: Vec<_> = b
+            .branch
+            .points
+            .iter()
+            .zip(&b.features)
+            .filter(|(p, f)| {
+                p.stable && p.value > lo - 1e-5 && p.value < hi && f.kind == FeatureKind::Plain
+            })
+            .collect();
+        let Some((best, _)) = piece.into_iter().min_by(|a, c| {
+            let m = |p: &relief_valve::analysis::continuation::branch::BranchPoint| {
+                p.multipliers[0][0].hypot(p.multipliers[0][1])
+            };
+            m(a.0).total_cmp(&m(c.0))
+        }) else {
+            continue;
+        };
+        let x = Vector2::new(best.lift, best.velocity);
+        let mu = best.multipliers[0][0].hypot(best.multipliers[0][1]);
+        let n = ((1e-12f64).ln() / mu.ln()).ceil().clamp(5.0, 400.0) as usize;
+        let back = simulate(best.value, x + Vector2::new(1e-7, 0.0), n);
+        println!(
+            "q = {:.10}: |mu| {mu:.3}, {n} returns, back to {:.1e}",
+            best.value,
+            (back - x).amax()
+        );
+        assert!(
+            (back - x).amax() < 1e-9,
+            "q = {}: |mu| {mu}, after {n} returns {:e} off",
+            best.value,
+            (back - x).amax()
+        );
+        compared += 1;
+    }
+    assert!(compared >= 3, "{compared} stable pieces compared");
+    // Just past each grazing the orbit on the new itinerary is admissible, so it is a periodic
+    // orbit of the simulator itself: one plain return from it comes back to it.
+    for c in &b.crossings {
+        let i = b
+            .branch
+            .points
+            .iter()
+            .position(|p| p.value == c.value && p.lift == c.lift)
+            .unwrap();
+        let p = &b.branch.points[i + 1];
+        assert_eq!(b.features[i + 1], c.after);
+        let x = Vector2::new(p.lift, p.velocity);
+        let once = simulate(p.value, x, 1);
+        println!(
+            "past {:.10}: q {:.10}, mu {:.4}, one return {:.1e} off",
+            c.value,
+            p.value,
+            p.multipliers[0][0],
+            (once - x).amax()
+        );
+        assert!((once - x).amax() < 1e-9, "{:e}", (once - x).amax());
+    }
+    // Where the skipped flight clears the seat most (its lowest lift largest), the unstable
+    // orbit is left at the rate of its multiplier.
+    let (far, _) = b
+        .branch
+        .points
+        .iter()
+        .zip(&b.tests)
+        .zip(&b.features)
+        .filter(|(_, f)| f.kind == FeatureKind::Skip)
+        .map(|(pt, _)| pt)
+        .max_by(|x, y| x.1.total_cmp(y.1))
+        .unwrap();
+    let x = Vector2::new(far.lift, far.velocity);
+    let mu = far.multipliers[0][0];
+    let n = 4;
+    let off = x + Vector2::new(1e-12, 0.0);
+    let d0 = (simulate(far.value, off, 1) - simulate(far.value, x, 1)).norm();
+    let dn = (simulate(far.value, off, n + 1) - simulate(far.value, x, n + 1)).norm();
+    let rate = (dn / d0).powf(1.0 / n as f64);
+    println!(
+        "q {:.10}: mu {mu:.4}, left at {rate:.4} per return",
+        far.value
+    );
+    assert!(
+        mu > 1.0 && (rate / mu - 1.0).abs() < 0.1,
+        "mu {mu}, rate {rate}"
+    );
+}
+
+#[test]
+fn the_branch_from_0_0195_crosses_the_border_and_then_the_grazings() {
+    let (plain, b) = across(0.0195, 0.0201);
+    // The plain branch takes complete chatter and the border; the itineraries take over where
+    // it was lost just past the border.
+    let (points, stop) = plain.unwrap();
+    assert!(points > 100);
+    assert!(matches!(stop, Stop::HandedOver { .. }), "{stop:?}");
+    println!(
+        "{} grazings, {:?} → {:?}, stop {:?}",
+        b.crossings.len(),
+        b.crossings.first().map(|c| (c.value, c.impacts)),
+        b.crossings.last().map(|c| (c.value, c.impacts)),
+        b.branch.stop
+    );
+    assert!(b.crossings.len() >= 5, "{} grazings", b.crossings.len());
+    check_grazings(&b);
+    // Measured: the plain branch lost at q = 0.0200568467 (a grazing it cannot step across),
+    // then 60 → 59 → … → 43 impacts, one at a time, to the end of the interval.
+    assert_eq!(b.branch.stop, Stop::ReachedEnd, "{:?}", b.branch.stop);
+    assert!(b.crossings.len() >= 15, "{} grazings", b.crossings.len());
+    for w in b.crossings.windows(2) {
+        assert_eq!(w[1].impacts[0], w[0].impacts[1]);
+    }
+}
+
+/// Central differences of `F(u)` in each unknown against `∂F/∂u`: the error per column,
+/// relative to the largest entry.
+fn jacobian_errors(s: &MapSetup, f: &Feature, u: Vector4<f64>) -> [f64; 4] {
+    let v = s.eval_itinerary(f, &u).unwrap();
+    // Steps in the range where the differences have converged (measured on h = 1e-6 … 1e-10:
+    // x1 is curved beyond 1e-9; τ's differences are rounding-limited below 1e-7, the lift
+    // near the seat being a difference of the shifted lift and the shift).
+    let steps = [1e-9, 1e-8, 1e-7, 5e-9];
+    let mut out = [0.0; 4];
+    let central = |k: usize, h: f64| {
+        let mut up = u;
+        let mut down = u;
+        up[k] += h;
+        down[k] -= h;
+        let fu = s.eval_itinerary(f, &up).unwrap().residual;
+        let fd = s.eval_itinerary(f, &down).unwrap().residual;
+        (fu - fd) / (2.0 * h)
+    };
+    for (k, &h) in steps.iter().enumerate() {
+        // Richardson's extrapolation of the central differences at h and 2h: the map is
+        // strongly curved at a grazing, and this cancels the h² term.
+        let fd_col = (central(k, h) * 4.0 - central(k, 2.0 * h)) / 3.0;
+        let col = v.jac.column(k).into_owned();
+        // Relative to the largest entry of the matrix, as the plain map's test: the τ column
+        // is small (2e-3 of it), and its differences carry the integration noise over h.
+        out[k] = (fd_col - col).amax() / v.jac.amax();
+    }
+    out
+}
+
+#[test]
+fn the_fixed_itinerary_map_jacobian_matches_central_differences() {
+    // The first grazing of the branch from 0.0201 (42 → 41 impacts), and both itineraries at
+    // it and 1e-9 to either side in q: admissible on one side, virtual on the other.
+    let (_, b) = across(0.0201, 0.020118);
+    let c = &b.crossings[0];
+    let fine = SimOptions {
+        tolerances: Tolerances {
+            rtol: 1e-13,
+            atol: 1e-15,
+        },
+        ..SimOptions::default()
+    };
+    let s = MapSetup {
+        sim: fine,
+        ..setup(c.value)
+    };
+    for f in [c.before, c.after] {
+        for dq in [-1e-9, 0.0, 1e-9] {
+            let u = Vector4::new(c.lift, c.velocity, c.tau, c.value + dq);
+            let e = jacobian_errors(&s, &f, u);
+            println!("{:?} dq {dq:e}: relative errors {e:?}", f.kind);
+            assert!(e.iter().all(|&r| r < 1e-6), "{:?} dq {dq:e}: {e:?}", f.kind);
+        }
+    }
+}
