@@ -8,7 +8,8 @@ inputs held, then every connected output is copied to its inputs. Initialisation
 start values through the connections as libcosim does (as many passes as there are FMUs, in
 initialisation mode, and one more after it). Rows are written from start + H on (libcosim
 initialises inside its first step). The columns are `time` and `component.connector`
-for every connector of the system file, sampled at each communication point.
+for every connector of the system file, sampled at each communication point: Real connectors as
+Reals, Integer and Enumeration connectors (a valve's counters and mode) as integers.
 
 - `libcosim`: the Open Simulation Platform's engine (libcosimpy), through its own SSP loader;
 - `fmpy`: a plain master loop over fmpy's FMI 2.0 Co-Simulation wrapper.
@@ -36,6 +37,22 @@ class SystemError_(Exception):
     """A system the runner refuses, with the reason."""
 
 
+# The connector types (SSP 1.0 ssc:GTypeChoice) the runner exchanges, and how: "real" through
+# fmi2GetReal/SetReal, "integer" (Integer and Enumeration, as FMI 2.0 accesses both) through
+# fmi2GetInteger/SetInteger.
+TYPES = {"Real": "real", "Integer": "integer", "Enumeration": "integer"}
+
+
+def connector_type(connector, where):
+    for child in connector:
+        tag = child.tag.rpartition("}")[2]
+        if child.tag.startswith("{" + NS["ssc"] + "}") and tag in TYPES:
+            return TYPES[tag]
+        if child.tag.startswith("{" + NS["ssc"] + "}"):
+            raise SystemError_(f"{where}: connector type ssc:{tag} is not supported (Real, Integer, Enumeration)")
+    raise SystemError_(f"{where}: the connector has no type")
+
+
 def read_system(ssp: pathlib.Path):
     """The components (name, FMU entry, connectors, parameters), connections and experiment."""
     try:
@@ -48,7 +65,8 @@ def read_system(ssp: pathlib.Path):
         raise SystemError_(f"{ssp}: no ssd:System")
     components = {}
     for c in system.iterfind("ssd:Elements/ssd:Component", NS):
-        connectors = [(k.get("name"), k.get("kind")) for k in c.iterfind("ssd:Connectors/ssd:Connector", NS)]
+        connectors = [(k.get("name"), k.get("kind"), connector_type(k, f"{ssp}: {c.get('name')}.{k.get('name')}"))
+                      for k in c.iterfind("ssd:Connectors/ssd:Connector", NS)]
         parameters = {
             p.get("name"): float(p.find("ssv:Real", NS).get("value"))
             for p in c.iterfind(".//ssv:Parameter", NS)
@@ -59,15 +77,19 @@ def read_system(ssp: pathlib.Path):
     for link in system.iterfind("ssd:Connections/ssd:Connection", NS):
         ends = [link.get(a) for a in ("startElement", "startConnector", "endElement", "endConnector")]
         for comp, conn in (ends[:2], ends[2:]):
-            if comp not in components or conn not in [k for k, _ in components[comp]["connectors"]]:
+            if comp not in components or conn not in [k for k, _, _ in components[comp]["connectors"]]:
                 raise SystemError_(f"{ssp}: connection names an unknown connector {comp}.{conn}")
+        types = {ty for comp, conn in (ends[:2], ends[2:])
+                 for k, _, ty in components[comp]["connectors"] if k == conn}
+        if len(types) != 1:
+            raise SystemError_(f"{ssp}: connection {ends[0]}.{ends[1]} → {ends[2]}.{ends[3]} joins different types")
         lt = link.find("ssc:LinearTransformation", NS)
         factor = float(lt.get("factor", "1")) if lt is not None else 1.0
         offset = float(lt.get("offset", "0")) if lt is not None else 0.0
         connections.append(((ends[0], ends[1]), (ends[2], ends[3]), factor, offset))
     fed = {link[1] for link in connections}
     for name, c in components.items():
-        for k, kind in c["connectors"]:
+        for k, kind, _ in c["connectors"]:
             if kind == "input" and (name, k) not in fed:
                 raise SystemError_(f"{ssp}: input {name}.{k} is not connected")
     experiment = root.find("ssd:DefaultExperiment", NS)
@@ -79,7 +101,12 @@ def read_system(ssp: pathlib.Path):
 
 
 def columns(components):
-    return [(name, k) for name, c in components.items() for k, _ in c["connectors"]]
+    """(component, connector, type) of every connector, in the system file's order."""
+    return [(name, k, ty) for name, c in components.items() for k, _, ty in c["connectors"]]
+
+
+def types(components):
+    return {(name, k): ty for name, k, ty in columns(components)}
 
 
 def run_fmpy(ssp, components, connections, start, stop, step, overrides):
@@ -112,14 +139,24 @@ def run_fmpy(ssp, components, connections, start, stop, step, overrides):
         slave.setupExperiment(startTime=start)
         slaves[name] = slave
 
+    typed = types(components)
+
+    def get(c, k):
+        if typed[(c, k)] == "integer":
+            return slaves[c].getInteger([refs[c][k]])[0]
+        return slaves[c].getReal([refs[c][k]])[0]
+
     def transfer():
         # Read every output first, then set the inputs (Jacobi, as libcosim does).
-        values = {(c, k): slaves[c].getReal([refs[c][k]])[0] for (c, k), _, _, _ in connections}
+        values = {src: get(*src) for src, _, _, _ in connections}
         for src, (comp, conn), factor, offset in connections:
-            slaves[comp].setReal([refs[comp][conn]], [factor * values[src] + offset])
+            if typed[(comp, conn)] == "integer":
+                slaves[comp].setInteger([refs[comp][conn]], [values[src]])
+            else:
+                slaves[comp].setReal([refs[comp][conn]], [factor * values[src] + offset])
 
     def sample(t):
-        return [t] + [slaves[c].getReal([refs[c][k]])[0] for c, k in columns(components)]
+        return [t] + [get(c, k) for c, k, _ in columns(components)]
 
     for s in slaves.values():
         s.enterInitializationMode()
@@ -172,8 +209,9 @@ def run_libcosim(ssp, components, connections, start, stop, step, overrides):
 
     def sample(t):
         row = [t]
-        for c, k in cols:
-            row.append(observer.last_real_values(index[c], [refs[c][k]])[0])
+        for c, k, ty in cols:
+            last = observer.last_integer_values if ty == "integer" else observer.last_real_values
+            row.append(last(index[c], [refs[c][k]])[0])
         return row
 
     # libcosim initialises inside its first step, so the first sample is at start + step.
@@ -240,9 +278,11 @@ def main() -> int:
     tmp = args.out.with_name(args.out.name + ".part")
     with open(tmp, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["time"] + [f"{c}.{k}" for c, k in columns(components)])
+        cols = columns(components)
+        w.writerow(["time"] + [f"{c}.{k}" for c, k, _ in cols])
         for row in rows:
-            w.writerow([repr(float(v)) for v in row])
+            w.writerow([repr(float(row[0]))] + [int(v) if ty == "integer" else repr(float(v))
+                                                for v, (_, _, ty) in zip(row[1:], cols)])
     tmp.replace(args.out)
     return 0
 

@@ -31,12 +31,41 @@ impl Kind {
     }
 }
 
-/// A real-valued connector of a component (an FMU variable), with its unit.
+/// The type of a connector (SSP 1.0 `ssc:GTypeChoice`), that of the FMU variable behind it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Type {
+    /// `ssc:Real`, with its unit (one of [`UNITS`]) or none.
+    Real(Option<String>),
+    /// `ssc:Integer` (counters).
+    Integer,
+    /// `ssc:Enumeration`: the name of one of the system's [`Enumeration`]s.
+    Enumeration(String),
+}
+
+impl Type {
+    /// The element name, for messages.
+    fn name(&self) -> &'static str {
+        match self {
+            Type::Real(_) => "Real",
+            Type::Integer => "Integer",
+            Type::Enumeration(_) => "Enumeration",
+        }
+    }
+}
+
+/// A connector of a component (an FMU variable).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Connector {
     pub name: String,
     pub kind: Kind,
-    pub unit: Option<String>,
+    pub ty: Type,
+}
+
+/// An enumeration type the system's connectors name (`ssd:Enumerations`), with its items.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Enumeration {
+    pub name: String,
+    pub items: Vec<(String, i64)>,
 }
 
 /// One FMU in the system, with the values its parameters (or inputs' start values) take.
@@ -80,6 +109,8 @@ pub struct System {
     pub description: String,
     pub components: Vec<Component>,
     pub connections: Vec<Connection>,
+    /// The enumeration types of the `ssc:Enumeration` connectors.
+    pub enumerations: Vec<Enumeration>,
     pub start: f64,
     pub stop: f64,
     /// The communication step of the fixed-step master.
@@ -141,7 +172,17 @@ impl System {
         if !(self.step.is_finite() && self.step > 0.0) {
             return Err(format!("{}: step {} is not positive", self.name, self.step));
         }
+        let mut enumerations = BTreeSet::new();
+        for e in &self.enumerations {
+            if e.items.is_empty() || !enumerations.insert(e.name.as_str()) {
+                return Err(format!(
+                    "enumeration '{}' is repeated or has no items",
+                    e.name
+                ));
+            }
+        }
         let mut kinds = BTreeMap::new();
+        let mut types = BTreeMap::new();
         let mut resources = BTreeSet::new();
         for c in &self.components {
             if c.name.is_empty() || kinds.keys().any(|(n, _): &(String, String)| *n == c.name) {
@@ -151,11 +192,19 @@ impl System {
                 return Err(format!("{}: two different FMUs with one file name", c.name));
             }
             for k in &c.connectors {
-                if let Some(unit) = &k.unit
-                    && !UNITS.iter().any(|(u, _)| u == unit)
-                {
-                    return Err(format!("{}.{}: unknown unit '{unit}'", c.name, k.name));
+                match &k.ty {
+                    Type::Real(Some(unit)) if !UNITS.iter().any(|(u, _)| u == unit) => {
+                        return Err(format!("{}.{}: unknown unit '{unit}'", c.name, k.name));
+                    }
+                    Type::Enumeration(e) if !enumerations.contains(e.as_str()) => {
+                        return Err(format!(
+                            "{}.{}: enumeration '{e}' is not declared by the system",
+                            c.name, k.name
+                        ));
+                    }
+                    _ => {}
                 }
+                types.insert((c.name.clone(), k.name.clone()), &k.ty);
                 if kinds
                     .insert((c.name.clone(), k.name.clone()), k.kind)
                     .is_some()
@@ -183,6 +232,28 @@ impl System {
                 return Err(format!(
                     "connection {}.{} → {}.{} must run from an output to an input",
                     link.from.0, link.from.1, link.to.0, link.to.1
+                ));
+            }
+            let (from, to) = (&types[&link.from], &types[&link.to]);
+            let same = match (from, to) {
+                (Type::Real(_), Type::Real(_)) => true,
+                (a, b) => a == b,
+            };
+            if !same {
+                return Err(format!(
+                    "connection {}.{} → {}.{}: the output is {} and the input {}",
+                    link.from.0,
+                    link.from.1,
+                    link.to.0,
+                    link.to.1,
+                    from.name(),
+                    to.name()
+                ));
+            }
+            if link.factor.is_some() && !matches!(from, Type::Real(_)) {
+                return Err(format!(
+                    "connection to {}.{}: a factor applies to a Real only",
+                    link.to.0, link.to.1
                 ));
             }
             if link.factor.is_some_and(|f| !f.is_finite()) {
@@ -244,15 +315,17 @@ impl System {
                 escape(&resource_name(c)?)
             ));
             for k in &c.connectors {
-                let unit = match &k.unit {
-                    Some(u) => {
+                let ty = match &k.ty {
+                    Type::Real(Some(u)) => {
                         used_units.insert(u.clone());
-                        format!(" unit=\"{}\"", escape(u))
+                        format!("<ssc:Real unit=\"{}\"/>", escape(u))
                     }
-                    None => String::new(),
+                    Type::Real(None) => "<ssc:Real/>".to_string(),
+                    Type::Integer => "<ssc:Integer/>".to_string(),
+                    Type::Enumeration(e) => format!("<ssc:Enumeration name=\"{}\"/>", escape(e)),
                 };
                 x.push_str(&format!(
-                    "          <ssd:Connector name=\"{}\" kind=\"{}\"><ssc:Real{unit}/></ssd:Connector>\n",
+                    "          <ssd:Connector name=\"{}\" kind=\"{}\">{ty}</ssd:Connector>\n",
                     escape(&k.name),
                     k.kind.name()
                 ));
@@ -300,6 +373,24 @@ impl System {
             }
         }
         x.push_str("    </ssd:Connections>\n  </ssd:System>\n");
+        // SSP 1.0 orders the root's children System, Enumerations, Units, DefaultExperiment.
+        if !self.enumerations.is_empty() {
+            x.push_str("  <ssd:Enumerations>\n");
+            for e in &self.enumerations {
+                x.push_str(&format!(
+                    "    <ssc:Enumeration name=\"{}\">\n",
+                    escape(&e.name)
+                ));
+                for (item, value) in &e.items {
+                    x.push_str(&format!(
+                        "      <ssc:Item name=\"{}\" value=\"{value}\"/>\n",
+                        escape(item)
+                    ));
+                }
+                x.push_str("    </ssc:Enumeration>\n");
+            }
+            x.push_str("  </ssd:Enumerations>\n");
+        }
         if !used_units.is_empty() {
             x.push_str("  <ssd:Units>\n");
             for (name, [kg, m, s]) in UNITS.iter().filter(|(n, _)| used_units.contains(*n)) {
@@ -370,10 +461,14 @@ mod tests {
     use super::*;
 
     fn connector(name: &str, kind: Kind, unit: &str) -> Connector {
+        typed(name, kind, Type::Real(Some(unit.into())))
+    }
+
+    fn typed(name: &str, kind: Kind, ty: Type) -> Connector {
         Connector {
             name: name.into(),
             kind,
-            unit: Some(unit.into()),
+            ty,
         }
     }
 
@@ -386,6 +481,9 @@ mod tests {
             connectors: vec![
                 connector("p", Kind::Output, "Pa"),
                 connector("q", Kind::Input, "m3/s"),
+                typed("n", Kind::Output, Type::Integer),
+                typed("k", Kind::Input, Type::Integer),
+                typed("mode", Kind::Output, Type::Enumeration("Mode".into())),
             ],
             parameters: vec![("L".into(), 2.5), ("name<&>".into(), 0.1)],
         };
@@ -401,7 +499,13 @@ mod tests {
             connections: vec![
                 Connection::new(("a", "p"), ("b", "q")),
                 Connection::new(("b", "p"), ("a", "q")),
+                Connection::new(("a", "n"), ("b", "k")),
+                Connection::new(("b", "n"), ("a", "k")),
             ],
+            enumerations: vec![Enumeration {
+                name: "Mode".into(),
+                items: vec![("flight".into(), 0), ("stick".into(), 1)],
+            }],
             start: 0.0,
             stop: 1.0,
             step: 1e-3,
@@ -426,6 +530,9 @@ mod tests {
             "startElement=\"a\" startConnector=\"p\" endElement=\"b\" endConnector=\"q\"",
             "<ssc:Unit name=\"Pa\"><ssc:BaseUnit kg=\"1\" m=\"-1\" s=\"-2\"/></ssc:Unit>",
             "<osp:FixedStepAlgorithm baseStepSize=\"0.001\"/>",
+            "<ssd:Connector name=\"n\" kind=\"output\"><ssc:Integer/></ssd:Connector>",
+            "<ssd:Connector name=\"mode\" kind=\"output\"><ssc:Enumeration name=\"Mode\"/></ssd:Connector>",
+            "<ssd:Enumerations>\n    <ssc:Enumeration name=\"Mode\">\n      <ssc:Item name=\"flight\" value=\"0\"/>",
         ] {
             assert!(ssd.contains(needle), "missing {needle} in\n{ssd}");
         }
@@ -437,10 +544,10 @@ mod tests {
         let dir = scratch("bad");
         let out = dir.join("ab.ssp");
         type Spoil = fn(&mut System);
-        let cases: [(Spoil, &str); 5] = [
+        let cases: [(Spoil, &str); 8] = [
             (
                 |s| {
-                    s.connections.pop();
+                    s.connections.remove(1);
                 },
                 "input a.q is not connected",
             ),
@@ -454,6 +561,18 @@ mod tests {
                 "connected twice",
             ),
             (|s| s.step = -1.0, "not positive"),
+            (
+                |s| s.connections[2] = Connection::new(("a", "p"), ("b", "k")),
+                "the output is Real and the input Integer",
+            ),
+            (
+                |s| s.connections[2] = Connection::new(("a", "n"), ("b", "k")).scaled(2.0),
+                "a factor applies to a Real only",
+            ),
+            (
+                |s| s.enumerations.clear(),
+                "enumeration 'Mode' is not declared",
+            ),
         ];
         for (spoil, message) in cases {
             let mut s = system(&dir);

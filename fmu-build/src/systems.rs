@@ -5,19 +5,19 @@
 use std::path::{Path, PathBuf};
 
 use relief_valve::components::by_identifier;
-use relief_valve::fmi::variables::Causality;
+use relief_valve::fmi::variables::{Causality, VarType};
 use relief_valve::hydraulics::line::LineParams;
 use relief_valve::hydraulics::stability::{LinearValve, StabilityError};
 use relief_valve::hydraulics::{PoppetValve, Scales, VolumeValve};
 
-use crate::ssp::{Component, Connection, Connector, Kind, System};
+use crate::ssp::{Component, Connection, Connector, Enumeration, Kind, System, Type};
 
 /// A component of a system: an FMU of the registry by model identifier, the connectors it
 /// exposes and the values it is given.
 pub struct Part<'a> {
     pub name: &'a str,
     pub model: &'a str,
-    pub connectors: &'a [&'a str],
+    pub connectors: Vec<&'a str>,
     pub parameters: Vec<(&'a str, f64)>,
 }
 
@@ -32,7 +32,7 @@ pub fn component(part: &Part, fmu_dir: &Path) -> Result<Component, String> {
             .ok_or_else(|| format!("{}: {} has no variable {name}", part.name, part.model))
     };
     let mut connectors = Vec::new();
-    for name in part.connectors {
+    for name in &part.connectors {
         let row = find(name)?;
         let kind = match row.causality {
             Causality::Input => Kind::Input,
@@ -46,10 +46,21 @@ pub fn component(part: &Part, fmu_dir: &Path) -> Result<Component, String> {
                 ));
             }
         };
+        let ty = match (row.ty, row.declared_type) {
+            (VarType::Real, _) => Type::Real(row.unit.map(str::to_string)),
+            (VarType::Integer, _) => Type::Integer,
+            (VarType::Enumeration, Some(e)) => Type::Enumeration(e.into()),
+            (VarType::Enumeration, None) => {
+                return Err(format!(
+                    "{}.{name}: an enumeration without a type",
+                    part.name
+                ));
+            }
+        };
         connectors.push(Connector {
             name: (*name).into(),
             kind,
-            unit: row.unit.map(str::to_string),
+            ty,
         });
     }
     let mut parameters = Vec::new();
@@ -66,6 +77,70 @@ pub fn component(part: &Part, fmu_dir: &Path) -> Result<Component, String> {
         connectors,
         parameters,
     })
+}
+
+/// The enumeration types the parts' connectors name, from their FMUs' descriptions (each once).
+fn enumerations(parts: &[Part]) -> Result<Vec<Enumeration>, String> {
+    let mut out: Vec<Enumeration> = Vec::new();
+    for part in parts {
+        let adapter = by_identifier(part.model)
+            .ok_or_else(|| format!("{}: no FMU {} in the registry", part.name, part.model))?;
+        let rows = (adapter.rows)();
+        for e in (adapter.description)().enumerations {
+            let named = rows
+                .iter()
+                .any(|r| r.declared_type == Some(e.name) && part.connectors.contains(&r.name));
+            if named && !out.iter().any(|o| o.name == e.name) {
+                out.push(Enumeration {
+                    name: e.name.into(),
+                    items: e.items.iter().map(|i| (i.name.into(), i.value)).collect(),
+                });
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The system of these parts and connections, with the enumerations their connectors name.
+fn system(
+    name: &str,
+    description: &str,
+    parts: &[Part],
+    connections: Vec<Connection>,
+    fmu_dir: &Path,
+    (stop, step): (f64, f64),
+) -> Result<System, String> {
+    Ok(System {
+        name: name.into(),
+        description: description.into(),
+        components: parts
+            .iter()
+            .map(|p| component(p, fmu_dir))
+            .collect::<Result<_, _>>()?,
+        connections,
+        enumerations: enumerations(parts)?,
+        start: 0.0,
+        stop,
+        step,
+    })
+}
+
+/// What a valve reports of its events besides the system's signals: the counters and the time
+/// of the last event of each kind (the engines' event times are compared on these). Not its
+/// `mode`: libcosim 0.0.6's SSP loader aborts on an `ssc:Enumeration` connector ("Don't know
+/// how to handle Enumeration type!"), although the writer declares one correctly.
+const VALVE_EVENTS: [&str; 6] = [
+    "impact_count",
+    "bypass_count",
+    "release_count",
+    "last_impact_time",
+    "last_bypass_time",
+    "last_release_time",
+];
+
+/// The connectors of a valve: its signals, then [`VALVE_EVENTS`].
+fn valve_connectors<'a>(signals: &[&'a str]) -> Vec<&'a str> {
+    signals.iter().copied().chain(VALVE_EVENTS).collect()
 }
 
 /// The connections between a line's ports and the TLM ends at them.
@@ -89,34 +164,30 @@ pub fn volume_line_tank(fmu_dir: &Path) -> Result<System, String> {
         Part {
             name: "volume",
             model: "PumpedVolumeTlm",
-            connectors: &["c", "zc", "p", "q", "pressure"],
+            connectors: vec!["c", "zc", "p", "q", "pressure"],
             parameters: vec![("initial_pressure", TANK), ("pump_flow", 3e-4)],
         },
         Part {
             name: "line",
             model: "TlmLine",
-            connectors: &["p1", "q1", "p2", "q2", "c1", "c2", "zc", "stored_volume"],
+            connectors: vec!["p1", "q1", "p2", "q2", "c1", "c2", "zc", "stored_volume"],
             parameters: vec![("length", line.length), ("initial_pressure", TANK)],
         },
         Part {
             name: "tank",
             model: "Tank",
-            connectors: &["c", "zc", "p", "q"],
+            connectors: vec!["c", "zc", "p", "q"],
             parameters: vec![("p_tank", TANK)],
         },
     ];
-    Ok(System {
-        name: "VolumeLineTank".into(),
-        description: "pump-fed volume, lossless line, tank: the line's own oscillation".into(),
-        components: parts
-            .iter()
-            .map(|p| component(p, fmu_dir))
-            .collect::<Result<_, _>>()?,
-        connections: line_links("line", ["volume", "tank"]),
-        start: 0.0,
-        stop: 1.0,
-        step: line.delay() / 8.0,
-    })
+    system(
+        "VolumeLineTank",
+        "pump-fed volume, lossless line, tank: the line's own oscillation",
+        &parts,
+        line_links("line", ["volume", "tank"]),
+        fmu_dir,
+        (1.0, line.delay() / 8.0),
+    )
 }
 
 /// The tank pressure of the quarter-wave circuit: 20 % over the valve's set pressure.
@@ -144,13 +215,13 @@ pub fn quarter_wave(fmu_dir: &Path) -> Result<System, String> {
         Part {
             name: "tank",
             model: "Tank",
-            connectors: &["c", "zc", "p", "q", "delivered"],
+            connectors: vec!["c", "zc", "p", "q", "delivered"],
             parameters: vec![("p_tank", QUARTER_WAVE_TANK)],
         },
         Part {
             name: "line",
             model: "TlmLine",
-            connectors: &["p1", "q1", "p2", "q2", "c1", "c2", "zc", "stored_volume"],
+            connectors: vec!["p1", "q1", "p2", "q2", "c1", "c2", "zc", "stored_volume"],
             parameters: vec![
                 ("length", line.length),
                 ("initial_pressure", QUARTER_WAVE_TANK),
@@ -159,14 +230,14 @@ pub fn quarter_wave(fmu_dir: &Path) -> Result<System, String> {
         Part {
             name: "valve",
             model: "ReliefValveTLM",
-            connectors: &[
+            connectors: valve_connectors(&[
                 "wave",
                 "impedance",
                 "mean_pressure",
                 "mean_flow",
                 "vented_volume",
                 "lift",
-            ],
+            ]),
             parameters: vec![],
         },
     ];
@@ -180,18 +251,14 @@ pub fn quarter_wave(fmu_dir: &Path) -> Result<System, String> {
         Connection::new(("valve", "mean_pressure"), ("line", "p2")),
         Connection::new(("valve", "mean_flow"), ("line", "q2")).scaled(-1.0),
     ]);
-    Ok(System {
-        name: "QuarterWave".into(),
-        description: "tank, lossless line, TLM relief valve: the quarter-wave instability".into(),
-        components: parts
-            .iter()
-            .map(|p| component(p, fmu_dir))
-            .collect::<Result<_, _>>()?,
+    system(
+        "QuarterWave",
+        "tank, lossless line, TLM relief valve: the quarter-wave instability",
+        &parts,
         connections,
-        start: 0.0,
-        stop: 0.3,
-        step: line.delay() / QUARTER_WAVE_STEPS_PER_DELAY,
-    })
+        fmu_dir,
+        (0.3, line.delay() / QUARTER_WAVE_STEPS_PER_DELAY),
+    )
 }
 
 /// The thesis's pump flow q = 0.01, in SI for the valve of hydraulics.md §2.
@@ -207,7 +274,7 @@ pub fn thesis_split(fmu_dir: &Path) -> Result<System, String> {
         Part {
             name: "volume",
             model: "PumpedVolume",
-            connectors: &["outflow", "p"],
+            connectors: vec!["outflow", "p"],
             parameters: vec![
                 ("volume", vv.volume),
                 ("bulk_modulus", vv.bulk_modulus),
@@ -218,26 +285,21 @@ pub fn thesis_split(fmu_dir: &Path) -> Result<System, String> {
         Part {
             name: "valve",
             model: "ReliefValvePressure",
-            connectors: &["inlet_pressure", "valve_flow", "lift"],
+            connectors: valve_connectors(&["inlet_pressure", "valve_flow", "lift"]),
             parameters: vec![("back_pressure", 0.0)],
         },
     ];
-    Ok(System {
-        name: "ThesisSplit".into(),
-        description:
-            "pump-fed volume and pressure-driven relief valve: the thesis model in two FMUs".into(),
-        components: parts
-            .iter()
-            .map(|p| component(p, fmu_dir))
-            .collect::<Result<_, _>>()?,
-        connections: vec![
+    system(
+        "ThesisSplit",
+        "pump-fed volume and pressure-driven relief valve: the thesis model in two FMUs",
+        &parts,
+        vec![
             Connection::new(("volume", "p"), ("valve", "inlet_pressure")),
             Connection::new(("valve", "valve_flow"), ("volume", "outflow")),
         ],
-        start: 0.0,
-        stop: 0.1,
-        step: 1e-5,
-    })
+        fmu_dir,
+        (0.1, 1e-5),
+    )
 }
 
 /// Every system, as (file name, system).
@@ -258,4 +320,39 @@ pub fn write_all(fmu_dir: &Path) -> Result<Vec<PathBuf>, String> {
         written.push(path);
     }
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_mode_connector_is_an_enumeration_the_system_declares_once() {
+        let valve = |name| Part {
+            name,
+            model: "ReliefValveTLM",
+            connectors: vec!["mode", "impact_count", "last_impact_time"],
+            parameters: vec![],
+        };
+        let parts = [valve("a"), valve("b")];
+        let c = component(&parts[0], Path::new("fmus")).unwrap();
+        let types: Vec<&Type> = c.connectors.iter().map(|k| &k.ty).collect();
+        assert_eq!(
+            types,
+            [
+                &Type::Enumeration("Mode".into()),
+                &Type::Integer,
+                &Type::Real(Some("s".into()))
+            ]
+        );
+        let e = enumerations(&parts).unwrap();
+        assert_eq!(e.len(), 1);
+        assert_eq!(e[0].name, "Mode");
+        assert_eq!(e[0].items, [("flight".into(), 0), ("stick".into(), 1)]);
+        let without = [Part {
+            connectors: vec!["impact_count"],
+            ..valve("a")
+        }];
+        assert!(enumerations(&without).unwrap().is_empty());
+    }
 }

@@ -21,7 +21,7 @@ use crate::fmi::variables::{self, Role, Variable};
 use crate::hydraulics::si_params::{SiError, validate_impedance, validate_pressure};
 use crate::hydraulics::{Inlet, PoppetValve, PortValve, Scales, VENTED, VentingValve, scaling};
 use crate::model::{State, ValveParams};
-use crate::sim::{Counts, Event, Mode, Simulator};
+use crate::sim::{Counts, Event, EventKind, Mode, Simulator};
 
 /// What distinguishes the two port FMUs: their table, description and how the two inputs
 /// drive the valve.
@@ -127,6 +127,9 @@ macro_rules! port_table {
             si::IMPACT_COUNT,
             si::BYPASS_COUNT,
             si::RELEASE_COUNT,
+            si::LAST_IMPACT_TIME,
+            si::LAST_BYPASS_TIME,
+            si::LAST_RELEASE_TIME,
         ]
     };
 }
@@ -271,6 +274,36 @@ impl PortForm for Tlm {
     }
 }
 
+/// The times (s) of the last impact, bypass and release, for the `last_*_time` outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct LastEvents {
+    impact: f64,
+    bypass: f64,
+    release: f64,
+}
+
+impl LastEvents {
+    /// Before any event: every time is the initialization time.
+    fn at(time: f64) -> Self {
+        Self {
+            impact: time,
+            bypass: time,
+            release: time,
+        }
+    }
+
+    /// Records an event at `time` (s). A settle (only with the bypass refused) has no counter
+    /// of its own among the outputs, so no time either.
+    fn record(&mut self, kind: EventKind, time: f64) {
+        match kind {
+            EventKind::Impact => self.impact = time,
+            EventKind::Bypass => self.bypass = time,
+            EventKind::Release => self.release = time,
+            EventKind::Settle => {}
+        }
+    }
+}
+
 /// A port valve FMU: the SI parameters, the held inputs, and the simulator of the scaled valve.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(bound = "")]
@@ -287,6 +320,7 @@ pub struct PortFmu<F: PortForm> {
     means: Option<[f64; 2]>,
     mode: Mode,
     counts: Counts,
+    last: LastEvents,
     sim: Option<Simulator<VentingValve, 3>>,
     #[serde(skip)]
     form: PhantomData<F>,
@@ -376,6 +410,7 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
             means: None,
             mode: Mode::Flight,
             counts: Counts::default(),
+            last: LastEvents::at(0.0),
             sim: None,
             form: PhantomData,
         }
@@ -389,6 +424,9 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
             SiVar::ValveFlow => Some(self.model().valve_flow(&self.scaled_state()) * s.q_ref),
             SiVar::Pressure => Some(self.model().pressure(&self.scaled_state()) * s.p_ref),
             SiVar::VentedVolume => Some(self.vented),
+            SiVar::LastImpactTime => Some(self.last.impact),
+            SiVar::LastBypassTime => Some(self.last.bypass),
+            SiVar::LastReleaseTime => Some(self.last.release),
             SiVar::MeanFlow => Some(match self.means {
                 Some([flow, _]) => flow,
                 None => self.model().valve_flow(&self.scaled_state()) * s.q_ref,
@@ -455,6 +493,7 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
         let t_ref = self.scales().t_ref;
         self.vented = 0.0;
         self.means = None;
+        self.last = LastEvents::at(time);
         let sim = Simulator::new(
             VentingValve(self.model()),
             time / t_ref,
@@ -482,6 +521,9 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
         let mut events: Vec<Event<3>> = Vec::new();
         let result = sim.advance_to(to / t_ref, &mut events);
         self.sync_from_sim();
+        for e in &events {
+            self.last.record(e.kind, e.time * t_ref);
+        }
         result?;
         if to > from {
             let flow = (self.vented - vented_before) / (to - from);

@@ -7,8 +7,8 @@
 
 use crate::fmi::model_interface::ModelError;
 use crate::fmi::variables::{
-    Variable, calculated_parameter, counter, enumeration, input, output, output_state, parameter,
-    time, with_unit,
+    Variability, Variable, calculated_parameter, counter, enumeration, input, output, output_state,
+    parameter, time, with_unit,
 };
 use crate::hydraulics::scaling::{self, Scales};
 use crate::hydraulics::{PoppetValve, VolumeValve};
@@ -62,6 +62,9 @@ pub enum SiVar {
     ImpactCount,
     BypassCount,
     ReleaseCount,
+    LastImpactTime,
+    LastBypassTime,
+    LastReleaseTime,
     ImpactIndicator,
     ReleaseIndicator,
 }
@@ -309,6 +312,45 @@ pub const RELEASE_COUNT: Variable<SiVar> = counter(
     "release_count",
     54,
     "number of releases from the seat so far",
+);
+
+/// The time (s) of the last event of a kind, a discrete output that changes only at a
+/// communication point (the time is the event's inside the step, from the simulator's event
+/// location). Before the first such event it is the initialization time; the event's counter
+/// (still 0 then) tells the two apart.
+const fn event_time(
+    key: SiVar,
+    name: &'static str,
+    vr: u32,
+    description: &'static str,
+) -> Variable<SiVar> {
+    shown(
+        Variable {
+            variability: Variability::Discrete,
+            ..output(key, name, vr, &[], description)
+        },
+        "s",
+        "ms",
+    )
+}
+
+pub const LAST_IMPACT_TIME: Variable<SiVar> = event_time(
+    SiVar::LastImpactTime,
+    "last_impact_time",
+    58,
+    "time of the last ordinary impact (the one impact_count counts); the initialization time before the first",
+);
+pub const LAST_BYPASS_TIME: Variable<SiVar> = event_time(
+    SiVar::LastBypassTime,
+    "last_bypass_time",
+    59,
+    "time of the last chatter bypass (entering stick); the initialization time before the first",
+);
+pub const LAST_RELEASE_TIME: Variable<SiVar> = event_time(
+    SiVar::LastReleaseTime,
+    "last_release_time",
+    62,
+    "time of the last release from the seat; the initialization time before the first",
 );
 
 /// The lift and velocity as output states (start on the seat, at rest).

@@ -143,3 +143,82 @@ def test_bad_line_input_is_a_clear_error_and_nothing_is_written(extra, message, 
         assert r.returncode == 2, (engine, r.returncode, r.stderr)
         assert not out.exists()
         assert message in r.stdout + r.stderr, (engine, r.stdout, r.stderr)
+
+
+# The valve's event outputs: counters (Integer connectors) and the time of the last event of
+# each kind (Real, s), as the engines write them (`valve.<name>`) and `valve circuit` (`<name>`).
+COUNTERS = ("impact_count", "bypass_count", "release_count")
+EVENT_TIMES = ("last_impact_time", "last_bypass_time", "last_release_time")
+SIGNALS = [("valve.mean_pressure", "valve_pressure"), ("valve.mean_flow", "valve_flow"),
+           ("valve.lift", "lift"), ("tank.q", "tank_flow")]
+
+
+def column(header, data, name):
+    return data[:, header.index(name)]
+
+
+def compare_events(a, b, names_a, names_b):
+    """Counters equal at every communication point and each last event time within 1e-6 of the
+    other's, relative to the time itself. Returns the worst relative time difference per kind and
+    how many steps held more than one event of a kind (only the last of those is visible)."""
+    (ha, da), (hb, db) = a, b
+    worst, hidden = {}, {}
+    for count, time in zip(COUNTERS, EVENT_TIMES):
+        ca, cb = column(ha, da, names_a(count)), column(hb, db, names_b(count))
+        assert np.array_equal(ca, cb), (count, np.flatnonzero(ca != cb)[:5])
+        ta, tb = column(ha, da, names_a(time)), column(hb, db, names_b(time))
+        assert np.all(np.abs(ta - tb) <= 1e-6 * np.abs(tb)), (time, np.abs(ta - tb).max())
+        new = np.diff(cb, prepend=0.0)
+        events = tb[new > 0]
+        # Each new event's time lies inside the step that reported it.
+        t = column(hb, db, "time")
+        step = t[1] - t[0]
+        assert np.all((events <= t[new > 0] + 1e-12) & (events >= t[new > 0] - step - 1e-12)), time
+        worst[time] = float(np.max(np.abs(ta - tb)[tb != 0] / tb[tb != 0], initial=0.0))
+        hidden[count] = int(np.sum(new > 1))
+    return worst, hidden
+
+
+def native_quarter_wave(tmp_path, steps_per_delay, stop, *extra):
+    native = tmp_path / "native.csv"
+    r = subprocess.run([str(VALVE), "circuit", "--from-rest", "--t-end", str(stop), "--output", str(native),
+                        "--steps-per-delay", str(steps_per_delay), *extra],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    return table(native)
+
+
+# A line of 2·L_c (3.75 m, delay 3 ms) from rest: the flutter impacts (~140 impacts in 1 s).
+@pytest.mark.parametrize("steps_per_delay", [2, 8, 16])
+def test_event_times_and_counters_agree_in_the_engines_and_natively(steps_per_delay, tmp_path):
+    ssp = SYSTEMS / "QuarterWave.ssp"
+    step, stop = 3e-3 / steps_per_delay, 1.0
+    res = both_engines(ssp, tmp_path, "--stop", str(stop), "--step", repr(step), "--set", "line.length=3.75")
+    hn, n = native_quarter_wave(tmp_path, steps_per_delay, stop, "--length", "3.75")
+    n = n[1:]  # the engines' first row is after the first step
+    (hl, l), (hf, f) = res["libcosim"], res["fmpy"]
+    rows = min(len(l), len(n))
+    assert len(l) == len(f) and abs(len(l) - len(n)) <= 1
+    l, f, n = l[:rows], f[:rows], n[:rows]
+    engine = lambda name: f"valve.{name}"  # noqa: E731
+    same = lambda name: name  # noqa: E731
+    for label, a, b, names in [("libcosim/fmpy", (hl, l), (hf, f), engine),
+                               ("libcosim/native", (hl, l), (hn, n), None),
+                               ("fmpy/native", (hf, f), (hn, n), None)]:
+        worst, hidden = compare_events(a, b, engine, names or same)
+        print(f"T/h = {steps_per_delay} {label}: event times {worst}, steps with several events {hidden}")
+    impacts = column(hn, n, "impact_count")[-1]
+    print(f"T/h = {steps_per_delay}: {impacts:.0f} impacts, "
+          f"{column(hn, n, 'release_count')[-1]:.0f} releases, {column(hn, n, 'bypass_count')[-1]:.0f} bypasses")
+    assert impacts > 50
+    # The pressures and flows as in the short runs above, over the first half second. Later the
+    # impacting flutter has amplified rounding-level differences of the engines' clocks into a
+    # shift of the whole motion by nanoseconds (measured at 1 s: up to 2.9e-5 of the pressure's
+    # scale at T/h = 16, while the event times still agree to 5e-9 of t): printed, not asserted.
+    horizon = np.searchsorted(n[:, 0], 0.5)
+    for ce, cn in SIGNALS:
+        a, b, c = (column(hl, l, ce)[:, None], column(hn, n, cn)[:, None], column(hf, f, ce)[:, None])
+        for name, other in (("native", b), ("fmpy", c)):
+            early, whole = agree(a[:horizon], other[:horizon])[0], agree(a, other)[0]
+            print(f"T/h = {steps_per_delay} {ce} libcosim/{name}: {early:.2e} to 0.5 s, {whole:.2e} to 1 s")
+            assert early <= 1e-6, (ce, name, early)

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ReliefValvePressure" guid="{ce679ba9-8bc1-76e2-112e-a449f1f683e0}" description="Direct spring-loaded relief valve driven by its inlet and back pressure (SI; Co-Simulation, inputs held over a step): valve flow, lift and mode out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ReliefValvePressure" guid="{301bba38-5aee-f88d-1b3f-a503bc1b1331}" description="Direct spring-loaded relief valve driven by its inlet and back pressure (SI; Co-Simulation, inputs held over a step): valve flow, lift and mode out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ReliefValvePressure" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -162,6 +162,15 @@
     <ScalarVariable name="release_count" valueReference="54" description="number of releases from the seat so far" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
+    <ScalarVariable name="last_impact_time" valueReference="58" description="time of the last ordinary impact (the one impact_count counts); the initialization time before the first" causality="output" variability="discrete" initial="calculated">
+      <Real unit="s" displayUnit="ms"/>
+    </ScalarVariable>
+    <ScalarVariable name="last_bypass_time" valueReference="59" description="time of the last chatter bypass (entering stick); the initialization time before the first" causality="output" variability="discrete" initial="calculated">
+      <Real unit="s" displayUnit="ms"/>
+    </ScalarVariable>
+    <ScalarVariable name="last_release_time" valueReference="62" description="time of the last release from the seat; the initialization time before the first" causality="output" variability="discrete" initial="calculated">
+      <Real unit="s" displayUnit="ms"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -174,6 +183,9 @@
       <Unknown index="29"/>
       <Unknown index="30"/>
       <Unknown index="31"/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="13"/>
@@ -191,6 +203,9 @@
       <Unknown index="29"/>
       <Unknown index="30"/>
       <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

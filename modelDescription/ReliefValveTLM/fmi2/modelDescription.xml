@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ReliefValveTLM" guid="{fdfa744d-fcea-1782-c8c0-4611b5929ff6}" description="Direct spring-loaded relief valve at the end of a transmission line (SI; Co-Simulation, wave variable and impedance held over a step): port pressure and valve flow out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ReliefValveTLM" guid="{eebb34a7-5377-01c4-2b40-28e24d3f437f}" description="Direct spring-loaded relief valve at the end of a transmission line (SI; Co-Simulation, wave variable and impedance held over a step): port pressure and valve flow out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ReliefValveTLM" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -168,6 +168,15 @@
     <ScalarVariable name="release_count" valueReference="54" description="number of releases from the seat so far" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
+    <ScalarVariable name="last_impact_time" valueReference="58" description="time of the last ordinary impact (the one impact_count counts); the initialization time before the first" causality="output" variability="discrete" initial="calculated">
+      <Real unit="s" displayUnit="ms"/>
+    </ScalarVariable>
+    <ScalarVariable name="last_bypass_time" valueReference="59" description="time of the last chatter bypass (entering stick); the initialization time before the first" causality="output" variability="discrete" initial="calculated">
+      <Real unit="s" displayUnit="ms"/>
+    </ScalarVariable>
+    <ScalarVariable name="last_release_time" valueReference="62" description="time of the last release from the seat; the initialization time before the first" causality="output" variability="discrete" initial="calculated">
+      <Real unit="s" displayUnit="ms"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -182,6 +191,9 @@
       <Unknown index="31"/>
       <Unknown index="32"/>
       <Unknown index="33"/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="13"/>
@@ -201,6 +213,9 @@
       <Unknown index="31"/>
       <Unknown index="32"/>
       <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ReliefValveTLM" instantiationToken="{b27f8d25-2818-7e6c-f2f2-38d15109a2ce}" description="Direct spring-loaded relief valve at the end of a transmission line (SI; Co-Simulation, wave variable and impedance held over a step): port pressure and valve flow out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ReliefValveTLM" instantiationToken="{dcb64168-a33f-033e-a3b3-d31837d65ae3}" description="Direct spring-loaded relief valve at the end of a transmission line (SI; Co-Simulation, wave variable and impedance held over a step): port pressure and valve flow out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ReliefValveTLM" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false" mightReturnEarlyFromDoStep="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -100,6 +100,9 @@
     <Int32 name="impact_count" valueReference="52" description="number of ordinary impacts so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="bypass_count" valueReference="53" description="number of chatter bypasses so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="release_count" valueReference="54" description="number of releases from the seat so far" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="last_impact_time" valueReference="58" description="time of the last ordinary impact (the one impact_count counts); the initialization time before the first" causality="output" variability="discrete" initial="calculated" unit="s" displayUnit="ms"/>
+    <Float64 name="last_bypass_time" valueReference="59" description="time of the last chatter bypass (entering stick); the initialization time before the first" causality="output" variability="discrete" initial="calculated" unit="s" displayUnit="ms"/>
+    <Float64 name="last_release_time" valueReference="62" description="time of the last release from the seat; the initialization time before the first" causality="output" variability="discrete" initial="calculated" unit="s" displayUnit="ms"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="42" dependencies="33 34 40"/>
@@ -113,6 +116,9 @@
     <Output valueReference="52"/>
     <Output valueReference="53"/>
     <Output valueReference="54"/>
+    <Output valueReference="58" dependencies=""/>
+    <Output valueReference="59" dependencies=""/>
+    <Output valueReference="62" dependencies=""/>
     <InitialUnknown valueReference="20"/>
     <InitialUnknown valueReference="21"/>
     <InitialUnknown valueReference="23"/>
@@ -130,5 +136,8 @@
     <InitialUnknown valueReference="52"/>
     <InitialUnknown valueReference="53"/>
     <InitialUnknown valueReference="54"/>
+    <InitialUnknown valueReference="58"/>
+    <InitialUnknown valueReference="59"/>
+    <InitialUnknown valueReference="62"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -7,7 +7,11 @@ use std::path::PathBuf;
 
 use clap::Args;
 use relief_valve::analysis::plot::{Panel, Series, Style, render_svg};
-use relief_valve::components::circuit_ends::quarter_wave;
+use relief_valve::components::circuit_ends::{TlmValve, quarter_wave};
+use relief_valve::components::relief_valve_port::{PortFmu, Tlm};
+use relief_valve::components::si_variables::SiVar;
+use relief_valve::fmi::model_interface::FmiModel;
+use relief_valve::fmi::variables::{VarType, Variable};
 
 use crate::common::{CliError, CliResult, OutputFile, finite, write_text};
 
@@ -33,7 +37,9 @@ pub struct CircuitArgs {
     #[arg(long, default_value_t = 0.3)]
     pub t_end: f64,
     /// Samples at every communication point: time,tank_flow,valve_pressure,valve_flow,lift
-    /// (flows and pressure: the means over the step just taken).
+    /// (flows and pressure: the means over the step just taken), then the valve's mode,
+    /// counters and last event times under the FMU's names (mode, impact_count, ...,
+    /// last_release_time).
     #[arg(long, default_value = "circuit.csv")]
     pub output: PathBuf,
     /// Plot of valve pressure and lift against time.
@@ -81,38 +87,42 @@ pub fn run(args: &CircuitArgs) -> CliResult {
         return Ok(());
     }
     let mut out = OutputFile::create(&args.output)?;
+    let events = event_columns();
+    let names: Vec<&str> = events.iter().map(|v| v.name).collect();
     writeln!(
         out.writer(),
-        "time,tank_flow,valve_pressure,valve_flow,lift"
+        "time,tank_flow,valve_pressure,valve_flow,lift,{}",
+        names.join(",")
     )?;
     let mut rows = Vec::new();
+    let mut failure = None;
     circuit
         .run_until(args.t_end, |c| {
             let [tank, valve] = c.ports();
-            rows.push([
+            let signals = [
                 c.time(),
                 tank.flow,
                 valve.pressure,
                 -valve.flow,
                 c.downstream.lift(),
-            ]);
+            ];
+            match event_values(&c.downstream, &events) {
+                Ok(values) => rows.push((signals, values)),
+                Err(e) => failure = failure.take().or(Some(e)),
+            }
         })
         .map_err(|e| CliError(e.to_string()))?;
-    for r in &rows {
-        writeln!(
-            out.writer(),
-            "{:e},{:e},{:e},{:e},{:e}",
-            r[0],
-            r[1],
-            r[2],
-            r[3],
-            r[4]
-        )?;
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    for (r, values) in &rows {
+        let signals: Vec<String> = r.iter().map(|x| format!("{x:e}")).collect();
+        writeln!(out.writer(), "{},{}", signals.join(","), values.join(","))?;
     }
     out.finish()?;
     if let Some(svg) = &args.svg {
         let series = |i: usize, scale: f64| -> Vec<(f64, f64)> {
-            rows.iter().map(|r| (r[0], r[i] * scale)).collect()
+            rows.iter().map(|(r, _)| (r[0], r[i] * scale)).collect()
         };
         let title = format!(
             "L = {} m, tank {} bar",
@@ -133,4 +143,36 @@ pub fn run(args: &CircuitArgs) -> CliResult {
         circuit.downstream.impacts()
     );
     Ok(())
+}
+
+/// The valve's mode, counters and last event times, in the order of the FMU's table (the one
+/// source of their names).
+fn event_columns() -> Vec<&'static Variable<SiVar>> {
+    const KEYS: [SiVar; 7] = [
+        SiVar::Mode,
+        SiVar::ImpactCount,
+        SiVar::BypassCount,
+        SiVar::ReleaseCount,
+        SiVar::LastImpactTime,
+        SiVar::LastBypassTime,
+        SiVar::LastReleaseTime,
+    ];
+    <PortFmu<Tlm> as FmiModel>::variables()
+        .iter()
+        .filter(|v| KEYS.contains(&v.key))
+        .collect()
+}
+
+/// Those outputs of the valve now, as CSV fields (integers as integers, times exactly).
+fn event_values(valve: &TlmValve, columns: &[&Variable<SiVar>]) -> CliResult<Vec<String>> {
+    columns
+        .iter()
+        .map(|v| match v.ty {
+            VarType::Real => valve.fmu.get_real(v.key).map(|x| format!("{x:e}")),
+            VarType::Integer | VarType::Enumeration => {
+                valve.fmu.get_integer(v.key).map(|n| n.to_string())
+            }
+        })
+        .collect::<Result<_, _>>()
+        .map_err(|e| CliError(e.0))
 }
