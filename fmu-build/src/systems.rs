@@ -5,10 +5,11 @@
 use std::path::{Path, PathBuf};
 
 use relief_valve::components::by_identifier;
+use relief_valve::components::circuit_ends::{THESIS_SPLIT_STEP, thesis_pump_flow};
 use relief_valve::fmi::variables::{Causality, VarType};
 use relief_valve::hydraulics::line::LineParams;
 use relief_valve::hydraulics::stability::{LinearValve, StabilityError};
-use relief_valve::hydraulics::{PoppetValve, Scales, VolumeValve};
+use relief_valve::hydraulics::{PoppetValve, VolumeValve};
 
 use crate::ssp::{Component, Connection, Connector, Enumeration, Kind, System, Type};
 
@@ -261,11 +262,6 @@ pub fn quarter_wave(fmu_dir: &Path) -> Result<System, String> {
     )
 }
 
-/// The thesis's pump flow q = 0.01, in SI for the valve of hydraulics.md §2.
-pub fn thesis_pump_flow() -> f64 {
-    0.01 * Scales::of(&PoppetValve::EXAMPLE).q_ref
-}
-
 /// pump → volume → pressure-driven valve: the thesis model split into two FMUs, from the
 /// release state (shut, at the set pressure).
 pub fn thesis_split(fmu_dir: &Path) -> Result<System, String> {
@@ -298,7 +294,7 @@ pub fn thesis_split(fmu_dir: &Path) -> Result<System, String> {
             Connection::new(("valve", "valve_flow"), ("volume", "outflow")),
         ],
         fmu_dir,
-        (0.1, 1e-5),
+        (0.1, THESIS_SPLIT_STEP),
     )
 }
 

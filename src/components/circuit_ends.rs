@@ -4,11 +4,12 @@
 //! the co-simulation engines run the same code.
 
 use crate::fmi::model_interface::{FmiModel, Kind, ModelError};
-use crate::hydraulics::PoppetValve;
-use crate::hydraulics::circuit::{LineCircuit, PressureDriven as PressureDrivenEnd};
+use crate::hydraulics::circuit::{LineCircuit, PressureDriven as PressureDrivenEnd, VolumeCircuit};
 use crate::hydraulics::line::{EndError, Line, LineParams, Port, TlmEnd};
 use crate::hydraulics::stability::{LineImpedance, LinearValve, QuarterWave};
 use crate::hydraulics::tank::Tank;
+use crate::hydraulics::volume::{PumpedVolume, VolumeParams};
+use crate::hydraulics::{PoppetValve, Scales, VolumeValve};
 
 use super::relief_valve_port::{PortFmu, PressureDriven, Tlm};
 use super::si_variables::SiVar;
@@ -179,4 +180,39 @@ pub fn quarter_wave(
     let circuit = LineCircuit::new(tank, line, end, params.delay() / steps_per_delay)
         .map_err(|e| e.to_string())?;
     Ok((circuit, linear))
+}
+
+/// The thesis's pump flow q = 0.01, in SI (m³/s) for the valve of hydraulics.md §2.
+pub fn thesis_pump_flow() -> f64 {
+    0.01 * Scales::of(&VolumeValve::EXAMPLE.valve).q_ref
+}
+
+/// The communication step of the split thesis system (s): about t_ref/220.
+pub const THESIS_SPLIT_STEP: f64 = 1e-5;
+
+/// pump → volume → pressure-driven valve (back pressure 0), the thesis model split in two
+/// components (`VolumeValve::EXAMPLE`, [`thesis_pump_flow`]), from the release state: the
+/// valve shut, the volume at the set pressure. What the ThesisSplit system file runs.
+pub fn thesis_split(step: f64) -> Result<VolumeCircuit<PressureValve>, String> {
+    let vv = VolumeValve::EXAMPLE;
+    let volume = PumpedVolume::new(
+        VolumeParams {
+            volume: vv.volume,
+            bulk_modulus: vv.bulk_modulus,
+        },
+        vv.valve.set_pressure,
+        thesis_pump_flow(),
+    )
+    .map_err(|e| e.to_string())?;
+    let valve = PressureValve::new(
+        &vv.valve,
+        0.0,
+        0.0,
+        [
+            (SiVar::InletPressure, vv.valve.set_pressure),
+            (SiVar::BackPressure, 0.0),
+        ],
+    )
+    .map_err(|e| e.0)?;
+    VolumeCircuit::new(volume, valve, step).map_err(|e| e.to_string())
 }

@@ -160,7 +160,7 @@ def column(header, data, name):
 def compare_events(a, b, names_a, names_b):
     """Counters equal at every communication point and each last event time within 1e-6 of the
     other's, relative to the time itself. Returns the worst relative time difference per kind and
-    how many steps held more than one event of a kind (only the last of those is visible)."""
+    how many events were not the last of their step (counted, but their times not visible)."""
     (ha, da), (hb, db) = a, b
     worst, hidden = {}, {}
     for count, time in zip(COUNTERS, EVENT_TIMES):
@@ -175,7 +175,7 @@ def compare_events(a, b, names_a, names_b):
         step = t[1] - t[0]
         assert np.all((events <= t[new > 0] + 1e-12) & (events >= t[new > 0] - step - 1e-12)), time
         worst[time] = float(np.max(np.abs(ta - tb)[tb != 0] / tb[tb != 0], initial=0.0))
-        hidden[count] = int(np.sum(new > 1))
+        hidden[count] = int(np.sum(new[new > 1] - 1))
     return worst, hidden
 
 
@@ -206,7 +206,7 @@ def test_event_times_and_counters_agree_in_the_engines_and_natively(steps_per_de
                                ("libcosim/native", (hl, l), (hn, n), None),
                                ("fmpy/native", (hf, f), (hn, n), None)]:
         worst, hidden = compare_events(a, b, engine, names or same)
-        print(f"T/h = {steps_per_delay} {label}: event times {worst}, steps with several events {hidden}")
+        print(f"T/h = {steps_per_delay} {label}: event times {worst}, events hidden in a step {hidden}")
     impacts = column(hn, n, "impact_count")[-1]
     print(f"T/h = {steps_per_delay}: {impacts:.0f} impacts, "
           f"{column(hn, n, 'release_count')[-1]:.0f} releases, {column(hn, n, 'bypass_count')[-1]:.0f} bypasses")
@@ -222,3 +222,33 @@ def test_event_times_and_counters_agree_in_the_engines_and_natively(steps_per_de
             early, whole = agree(a[:horizon], other[:horizon])[0], agree(a, other)[0]
             print(f"T/h = {steps_per_delay} {ce} libcosim/{name}: {early:.2e} to 0.5 s, {whole:.2e} to 1 s")
             assert early <= 1e-6, (ce, name, early)
+
+
+def test_event_times_and_counters_agree_in_the_split_thesis_system(tmp_path):
+    # From the release state for 0.1 s: chatter with impacts, bypasses into stick and releases.
+    ssp = SYSTEMS / "ThesisSplit.ssp"
+    res = both_engines(ssp, tmp_path)
+    native = tmp_path / "native.csv"
+    r = subprocess.run([str(VALVE), "circuit", "--thesis-split", "--t-end", "0.1", "--output", str(native)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    hn, n = table(native)
+    n = n[1:]  # the engines' first row is after the first step
+    (hl, l), (hf, f) = res["libcosim"], res["fmpy"]
+    assert len(l) == len(f) == len(n)
+    np.testing.assert_allclose(l[:, 0], n[:, 0], rtol=1e-12)
+    engine = lambda name: f"valve.{name}"  # noqa: E731
+    same = lambda name: name  # noqa: E731
+    for label, a, b, names in [("libcosim/fmpy", (hl, l), (hf, f), engine),
+                               ("libcosim/native", (hl, l), (hn, n), same),
+                               ("fmpy/native", (hf, f), (hn, n), same)]:
+        worst, hidden = compare_events(a, b, engine, names)
+        print(f"ThesisSplit {label}: event times {worst}, events hidden in a step {hidden}")
+    counts = {c: column(hn, n, c)[-1] for c in COUNTERS}
+    print("ThesisSplit:", counts)
+    assert min(counts.values()) >= 5
+    for ce, cn in [("volume.p", "volume_pressure"), ("valve.valve_flow", "valve_flow"), ("valve.lift", "lift")]:
+        for name, (h, e) in res.items():
+            worst = agree(column(h, e, ce)[:, None], column(hn, n, cn)[:, None])[0]
+            print(f"ThesisSplit {ce} {name}/native: {worst:.2e}")
+            assert worst <= 1e-6, (ce, name, worst)

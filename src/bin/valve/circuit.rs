@@ -1,14 +1,17 @@
 //! `valve circuit`: the quarter-wave circuit (tank → lossless line → TLM valve) run natively with
 //! a co-simulation master's exchange, as CSV and an SVG of pressure and lift; `--stability`
-//! prints the linearised critical length and frequencies instead.
+//! prints the linearised critical length and frequencies instead; `--thesis-split` runs the
+//! split thesis system (pump → volume → pressure-driven valve) the same way.
 
 use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
 use relief_valve::analysis::plot::{Panel, Series, Style, render_svg};
-use relief_valve::components::circuit_ends::{TlmValve, quarter_wave};
-use relief_valve::components::relief_valve_port::{PortFmu, Tlm};
+use relief_valve::components::circuit_ends::{
+    THESIS_SPLIT_STEP, ValveEnd, quarter_wave, thesis_split,
+};
+use relief_valve::components::relief_valve_port::{PortFmu, PressureDriven, Tlm};
 use relief_valve::components::si_variables::SiVar;
 use relief_valve::fmi::model_interface::FmiModel;
 use relief_valve::fmi::variables::{VarType, Variable};
@@ -48,11 +51,23 @@ pub struct CircuitArgs {
     /// Print the linearisation (L_c, the root at L, frequencies) as JSON and stop.
     #[arg(long)]
     pub stability: bool,
+    /// Run the split thesis system of ThesisSplit.ssp instead (pump → volume →
+    /// pressure-driven valve, from the release state); columns
+    /// time,volume_pressure,valve_flow,lift, then the valve's mode, counters and event times.
+    #[arg(long, conflicts_with_all = ["length", "tank_pressure", "steps_per_delay", "kick",
+        "from_rest", "svg", "stability"])]
+    pub thesis_split: bool,
+    /// The communication step of --thesis-split (s).
+    #[arg(long, default_value_t = THESIS_SPLIT_STEP, requires = "thesis_split")]
+    pub step: f64,
 }
 
 pub fn run(args: &CircuitArgs) -> CliResult {
     finite("length", args.length)?;
     finite("t-end", args.t_end)?;
+    if args.thesis_split {
+        return run_thesis_split(args);
+    }
     if args.length <= 0.0 {
         return Err(CliError(format!(
             "--length {} must be positive",
@@ -86,40 +101,27 @@ pub fn run(args: &CircuitArgs) -> CliResult {
         println!("{}", serde_json::to_string_pretty(&report)?);
         return Ok(());
     }
-    let mut out = OutputFile::create(&args.output)?;
-    let events = event_columns();
-    let names: Vec<&str> = events.iter().map(|v| v.name).collect();
-    writeln!(
-        out.writer(),
-        "time,tank_flow,valve_pressure,valve_flow,lift,{}",
-        names.join(",")
-    )?;
     let mut rows = Vec::new();
-    let mut failure = None;
     circuit
         .run_until(args.t_end, |c| {
             let [tank, valve] = c.ports();
-            let signals = [
-                c.time(),
-                tank.flow,
-                valve.pressure,
-                -valve.flow,
-                c.downstream.lift(),
-            ];
-            match event_values(&c.downstream, &events) {
-                Ok(values) => rows.push((signals, values)),
-                Err(e) => failure = failure.take().or(Some(e)),
-            }
+            rows.push((
+                [
+                    c.time(),
+                    tank.flow,
+                    valve.pressure,
+                    -valve.flow,
+                    c.downstream.lift(),
+                ],
+                event_values(&c.downstream),
+            ));
         })
         .map_err(|e| CliError(e.to_string()))?;
-    if let Some(e) = failure {
-        return Err(e);
-    }
-    for (r, values) in &rows {
-        let signals: Vec<String> = r.iter().map(|x| format!("{x:e}")).collect();
-        writeln!(out.writer(), "{},{}", signals.join(","), values.join(","))?;
-    }
-    out.finish()?;
+    write_rows::<PortFmu<Tlm>, 5>(
+        &args.output,
+        ["time", "tank_flow", "valve_pressure", "valve_flow", "lift"],
+        &rows,
+    )?;
     if let Some(svg) = &args.svg {
         let series = |i: usize, scale: f64| -> Vec<(f64, f64)> {
             rows.iter().map(|(r, _)| (r[0], r[i] * scale)).collect()
@@ -145,9 +147,60 @@ pub fn run(args: &CircuitArgs) -> CliResult {
     Ok(())
 }
 
+/// `--thesis-split`: the split thesis system, sampled at every communication point.
+fn run_thesis_split(args: &CircuitArgs) -> CliResult {
+    finite("step", args.step)?;
+    let mut circuit = thesis_split(args.step).map_err(CliError)?;
+    let mut rows = Vec::new();
+    circuit
+        .run_until(args.t_end, |c| {
+            let (pressure, flow) = c.outputs();
+            rows.push((
+                [c.time(), pressure, flow, c.valve.lift()],
+                event_values(&c.valve),
+            ));
+        })
+        .map_err(|e| CliError(e.to_string()))?;
+    write_rows::<PortFmu<PressureDriven>, 4>(
+        &args.output,
+        ["time", "volume_pressure", "valve_flow", "lift"],
+        &rows,
+    )?;
+    println!(
+        "{} samples to {}; {} impacts",
+        rows.len(),
+        args.output.display(),
+        circuit.valve.impacts()
+    );
+    Ok(())
+}
+
+/// A sample: the circuit's signals and the valve's event values as CSV fields (or why they
+/// could not be read).
+type Row<const N: usize> = ([f64; N], CliResult<Vec<String>>);
+
+/// Rows of signals and the valve's event values as CSV, the event columns named as in the
+/// valve FMU `M`'s table.
+fn write_rows<M: FmiModel<Key = SiVar>, const N: usize>(
+    path: &std::path::Path,
+    signals: [&str; N],
+    rows: &[Row<N>],
+) -> CliResult {
+    let names: Vec<&str> = event_columns::<M>().iter().map(|v| v.name).collect();
+    let mut out = OutputFile::create(path)?;
+    writeln!(out.writer(), "{},{}", signals.join(","), names.join(","))?;
+    for (r, values) in rows {
+        let values = values.as_ref().map_err(|e| CliError(e.0.clone()))?;
+        let signals: Vec<String> = r.iter().map(|x| format!("{x:e}")).collect();
+        writeln!(out.writer(), "{},{}", signals.join(","), values.join(","))?;
+    }
+    out.finish()?;
+    Ok(())
+}
+
 /// The valve's mode, counters and last event times, in the order of the FMU's table (the one
 /// source of their names).
-fn event_columns() -> Vec<&'static Variable<SiVar>> {
+fn event_columns<M: FmiModel<Key = SiVar>>() -> Vec<&'static Variable<SiVar>> {
     const KEYS: [SiVar; 7] = [
         SiVar::Mode,
         SiVar::ImpactCount,
@@ -157,15 +210,15 @@ fn event_columns() -> Vec<&'static Variable<SiVar>> {
         SiVar::LastBypassTime,
         SiVar::LastReleaseTime,
     ];
-    <PortFmu<Tlm> as FmiModel>::variables()
+    M::variables()
         .iter()
         .filter(|v| KEYS.contains(&v.key))
         .collect()
 }
 
 /// Those outputs of the valve now, as CSV fields (integers as integers, times exactly).
-fn event_values(valve: &TlmValve, columns: &[&Variable<SiVar>]) -> CliResult<Vec<String>> {
-    columns
+fn event_values<M: FmiModel<Key = SiVar>>(valve: &ValveEnd<M>) -> CliResult<Vec<String>> {
+    event_columns::<M>()
         .iter()
         .map(|v| match v.ty {
             VarType::Real => valve.fmu.get_real(v.key).map(|x| format!("{x:e}")),
