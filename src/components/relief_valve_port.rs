@@ -535,3 +535,57 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The time of the last event of `kind` among a step's logged events (`<kind> at t = ...:`).
+    fn logged(events: &[String], kind: &str) -> Option<f64> {
+        events.iter().rev().find_map(|e| {
+            let rest = e.strip_prefix(kind)?.strip_prefix(" at t = ")?;
+            rest.split(':').next()?.parse().ok()
+        })
+    }
+
+    #[test]
+    fn the_last_event_times_are_those_the_simulator_located() {
+        let mut fmu = PortFmu::<PressureDriven>::new(Kind::CoSimulation);
+        let t0 = 0.2;
+        fmu.set_real(SiVar::InletPressure, 6e5).unwrap();
+        fmu.initialize(t0).unwrap();
+        let keys = [
+            ("impact", SiVar::LastImpactTime),
+            ("bypass", SiVar::LastBypassTime),
+            ("release", SiVar::LastReleaseTime),
+        ];
+        for (_, key) in keys {
+            assert_eq!(fmu.get_real(key).unwrap(), t0, "{key:?} before any event");
+        }
+        // The inlet pressure switched between 6 bar and 0 every 10 ms: the valve opens, falls
+        // back onto the seat (impacts, the chatter bypass) and is released again.
+        let (h, mut seen) = (1e-3, [0; 3]);
+        for k in 0..100 {
+            let p = if (k / 10) % 2 == 0 { 6e5 } else { 0.0 };
+            fmu.set_real(SiVar::InletPressure, p).unwrap();
+            let (from, to) = (t0 + k as f64 * h, t0 + (k + 1) as f64 * h);
+            let before = keys.map(|(_, key)| fmu.get_real(key).unwrap());
+            let out = fmu.do_step(from, to, false).unwrap();
+            for (i, (kind, key)) in keys.iter().enumerate() {
+                let now = fmu.get_real(*key).unwrap();
+                match logged(&out.events, kind) {
+                    Some(t) => {
+                        assert_eq!(now, t, "{kind} in step {k}");
+                        assert!(from <= t && t <= to, "{kind} at {t} outside [{from}, {to}]");
+                        seen[i] += 1;
+                    }
+                    None => assert_eq!(now, before[i], "{kind} changed without an event"),
+                }
+            }
+        }
+        assert!(
+            seen.iter().all(|n| *n >= 3),
+            "steps with impacts, bypasses, releases: {seen:?}"
+        );
+    }
+}
