@@ -44,13 +44,15 @@ TYPES = {"Real": "real", "Integer": "integer", "Enumeration": "integer"}
 
 
 def connector_type(connector, where):
+    """The exchange type of a connector; one without a type (SSP allows it: the FMU variable's
+    then applies) is taken as Real, as this runner did before it knew of other types."""
     for child in connector:
         tag = child.tag.rpartition("}")[2]
         if child.tag.startswith("{" + NS["ssc"] + "}") and tag in TYPES:
             return TYPES[tag]
         if child.tag.startswith("{" + NS["ssc"] + "}"):
             raise SystemError_(f"{where}: connector type ssc:{tag} is not supported (Real, Integer, Enumeration)")
-    raise SystemError_(f"{where}: the connector has no type")
+    return "real"
 
 
 def read_system(ssp: pathlib.Path):
@@ -79,9 +81,9 @@ def read_system(ssp: pathlib.Path):
         for comp, conn in (ends[:2], ends[2:]):
             if comp not in components or conn not in [k for k, _, _ in components[comp]["connectors"]]:
                 raise SystemError_(f"{ssp}: connection names an unknown connector {comp}.{conn}")
-        types = {ty for comp, conn in (ends[:2], ends[2:])
-                 for k, _, ty in components[comp]["connectors"] if k == conn}
-        if len(types) != 1:
+        link_types = {ty for comp, conn in (ends[:2], ends[2:])
+                      for k, _, ty in components[comp]["connectors"] if k == conn}
+        if len(link_types) != 1:
             raise SystemError_(f"{ssp}: connection {ends[0]}.{ends[1]} → {ends[2]}.{ends[3]} joins different types")
         lt = link.find("ssc:LinearTransformation", NS)
         factor = float(lt.get("factor", "1")) if lt is not None else 1.0

@@ -132,6 +132,24 @@ def test_a_missing_connection_is_refused_and_nothing_is_written(tmp_path):
         assert not out.exists()
 
 
+def test_a_connection_between_different_types_is_refused_and_nothing_is_written(tmp_path):
+    # The valve's Integer counter fed to the line's Real pressure input.
+    spoiled = tmp_path / "spoiled.ssp"
+    with zipfile.ZipFile(SYSTEMS / "QuarterWave.ssp") as zin, zipfile.ZipFile(spoiled, "w") as zout:
+        for item in zin.infolist():
+            data = zin.read(item)
+            if item.filename == "SystemStructure.ssd":
+                old = 'startElement="valve" startConnector="mean_pressure"'
+                assert old in data.decode()
+                data = data.decode().replace(old, 'startElement="valve" startConnector="impact_count"').encode()
+            zout.writestr(item, data)
+    for engine in ("libcosim", "fmpy"):
+        out = tmp_path / f"{engine}.csv"
+        r = run(spoiled, engine, out)
+        assert r.returncode == 2 and "valve.impact_count → line.p2 joins different types" in r.stderr, r.stderr
+        assert not out.exists()
+
+
 @pytest.mark.parametrize("extra,message", [
     (["--step", "0.0012"], "too long for the line delay"),
     (["--set", "line.length=-1"], "length"),
