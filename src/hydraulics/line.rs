@@ -335,14 +335,24 @@ impl Line {
             .map_or(self.history[port], |cell| cell[port])
     }
 
-    /// The integral, in step units, of the wave entering `port` over `[from, to]`.
+    /// The integral, in step units, of the wave entering `port` over `[from, to]`. Outside the
+    /// stored cells the wave is the history value: that stretch is one term, however many steps
+    /// long, so a delay of very many steps (a tiny step) costs no more than the cells held, and
+    /// a bound beyond 2^53 steps (where `j + 1 == j`) cannot stall the walk.
     fn integral(&self, port: usize, from: f64, to: f64) -> f64 {
+        let first = self.first as f64;
+        let end = first + self.cells.len() as f64;
         let mut total = 0.0;
         let mut a = from;
         while a < to {
-            let j = a.floor();
-            let b = (j + 1.0).min(to);
-            total += (b - a) * self.cell(port, j as i64);
+            let b = if a < first {
+                first.min(to)
+            } else if a >= end {
+                to
+            } else {
+                (a.floor() + 1.0).min(to)
+            };
+            total += (b - a) * self.cell(port, a.floor() as i64);
             a = b;
         }
         total
@@ -403,6 +413,29 @@ mod tests {
         // V·p/(ρ·a²)
         let v = l.params().area() * 5.0;
         let expected = v * 2e5 / (1000.0 * 1250.0f64.powi(2));
+        assert!((l.stored_volume() - expected).abs() < 1e-12 * expected);
+    }
+
+    /// A step of 1e-20 of the delay (a delay beyond 2^53 steps, where walking it step by step
+    /// would never end): the stored volume is still that of the line at rest.
+    #[test]
+    fn a_delay_of_very_many_steps_is_integrated_in_one_stretch() {
+        let mut l = line(5.0);
+        let expected = l.stored_volume();
+        let h = l.params().delay() * 1e-20;
+        let ports = [
+            Port {
+                pressure: 2e5,
+                flow: 1e-4,
+            },
+            Port {
+                pressure: 2e5,
+                flow: -1e-4,
+            },
+        ];
+        for _ in 0..3 {
+            l.advance(h, ports).unwrap();
+        }
         assert!((l.stored_volume() - expected).abs() < 1e-12 * expected);
     }
 
