@@ -21,7 +21,7 @@ use crate::fmi::variables::{self, Role, Variable};
 use crate::hydraulics::si_params::{SiError, validate_impedance, validate_pressure};
 use crate::hydraulics::{Inlet, PoppetValve, PortValve, Scales, VENTED, VentingValve, scaling};
 use crate::model::{State, ValveParams};
-use crate::sim::{Counts, Event, Mode, Simulator};
+use crate::sim::{Counts, Event, EventKind, Mode, Simulator};
 
 /// What distinguishes the two port FMUs: their table, description and how the two inputs
 /// drive the valve.
@@ -127,6 +127,9 @@ macro_rules! port_table {
             si::IMPACT_COUNT,
             si::BYPASS_COUNT,
             si::RELEASE_COUNT,
+            si::LAST_IMPACT_TIME,
+            si::LAST_BYPASS_TIME,
+            si::LAST_RELEASE_TIME,
         ]
     };
 }
@@ -271,6 +274,36 @@ impl PortForm for Tlm {
     }
 }
 
+/// The times (s) of the last impact, bypass and release, for the `last_*_time` outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct LastEvents {
+    impact: f64,
+    bypass: f64,
+    release: f64,
+}
+
+impl LastEvents {
+    /// Before any event: every time is the initialization time.
+    fn at(time: f64) -> Self {
+        Self {
+            impact: time,
+            bypass: time,
+            release: time,
+        }
+    }
+
+    /// Records an event at `time` (s). A settle (only with the bypass refused) has no counter
+    /// of its own among the outputs, so no time either.
+    fn record(&mut self, kind: EventKind, time: f64) {
+        match kind {
+            EventKind::Impact => self.impact = time,
+            EventKind::Bypass => self.bypass = time,
+            EventKind::Release => self.release = time,
+            EventKind::Settle => {}
+        }
+    }
+}
+
 /// A port valve FMU: the SI parameters, the held inputs, and the simulator of the scaled valve.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(bound = "")]
@@ -287,6 +320,7 @@ pub struct PortFmu<F: PortForm> {
     means: Option<[f64; 2]>,
     mode: Mode,
     counts: Counts,
+    last: LastEvents,
     sim: Option<Simulator<VentingValve, 3>>,
     #[serde(skip)]
     form: PhantomData<F>,
@@ -376,6 +410,7 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
             means: None,
             mode: Mode::Flight,
             counts: Counts::default(),
+            last: LastEvents::at(0.0),
             sim: None,
             form: PhantomData,
         }
@@ -389,6 +424,9 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
             SiVar::ValveFlow => Some(self.model().valve_flow(&self.scaled_state()) * s.q_ref),
             SiVar::Pressure => Some(self.model().pressure(&self.scaled_state()) * s.p_ref),
             SiVar::VentedVolume => Some(self.vented),
+            SiVar::LastImpactTime => Some(self.last.impact),
+            SiVar::LastBypassTime => Some(self.last.bypass),
+            SiVar::LastReleaseTime => Some(self.last.release),
             SiVar::MeanFlow => Some(match self.means {
                 Some([flow, _]) => flow,
                 None => self.model().valve_flow(&self.scaled_state()) * s.q_ref,
@@ -455,6 +493,7 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
         let t_ref = self.scales().t_ref;
         self.vented = 0.0;
         self.means = None;
+        self.last = LastEvents::at(time);
         let sim = Simulator::new(
             VentingValve(self.model()),
             time / t_ref,
@@ -482,6 +521,9 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
         let mut events: Vec<Event<3>> = Vec::new();
         let result = sim.advance_to(to / t_ref, &mut events);
         self.sync_from_sim();
+        for e in &events {
+            self.last.record(e.kind, e.time * t_ref);
+        }
         result?;
         if to > from {
             let flow = (self.vented - vented_before) / (to - from);
@@ -491,5 +533,59 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
             events: events.iter().map(|e| self.describe(e)).collect(),
             event_time: None,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The time of the last event of `kind` among a step's logged events (`<kind> at t = ...:`).
+    fn logged(events: &[String], kind: &str) -> Option<f64> {
+        events.iter().rev().find_map(|e| {
+            let rest = e.strip_prefix(kind)?.strip_prefix(" at t = ")?;
+            rest.split(':').next()?.parse().ok()
+        })
+    }
+
+    #[test]
+    fn the_last_event_times_are_those_the_simulator_located() {
+        let mut fmu = PortFmu::<PressureDriven>::new(Kind::CoSimulation);
+        let t0 = 0.2;
+        fmu.set_real(SiVar::InletPressure, 6e5).unwrap();
+        fmu.initialize(t0).unwrap();
+        let keys = [
+            ("impact", SiVar::LastImpactTime),
+            ("bypass", SiVar::LastBypassTime),
+            ("release", SiVar::LastReleaseTime),
+        ];
+        for (_, key) in keys {
+            assert_eq!(fmu.get_real(key).unwrap(), t0, "{key:?} before any event");
+        }
+        // The inlet pressure switched between 6 bar and 0 every 10 ms: the valve opens, falls
+        // back onto the seat (impacts, the chatter bypass) and is released again.
+        let (h, mut seen) = (1e-3, [0; 3]);
+        for k in 0..100 {
+            let p = if (k / 10) % 2 == 0 { 6e5 } else { 0.0 };
+            fmu.set_real(SiVar::InletPressure, p).unwrap();
+            let (from, to) = (t0 + k as f64 * h, t0 + (k + 1) as f64 * h);
+            let before = keys.map(|(_, key)| fmu.get_real(key).unwrap());
+            let out = fmu.do_step(from, to, false).unwrap();
+            for (i, (kind, key)) in keys.iter().enumerate() {
+                let now = fmu.get_real(*key).unwrap();
+                match logged(&out.events, kind) {
+                    Some(t) => {
+                        assert_eq!(now, t, "{kind} in step {k}");
+                        assert!(from <= t && t <= to, "{kind} at {t} outside [{from}, {to}]");
+                        seen[i] += 1;
+                    }
+                    None => assert_eq!(now, before[i], "{kind} changed without an event"),
+                }
+            }
+        }
+        assert!(
+            seen.iter().all(|n| *n >= 3),
+            "steps with impacts, bypasses, releases: {seen:?}"
+        );
     }
 }
