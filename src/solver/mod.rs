@@ -131,10 +131,21 @@ impl Tolerances {
     /// Largest accepted `rtol` (exclusive): at 1 the "error" is as large as the solution.
     pub const RTOL_MAX: f64 = 1.0;
 
+    /// The test of [`Tolerances::validate`] alone, cheap enough for every step.
+    #[inline]
+    fn is_valid(&self) -> bool {
+        (Self::RTOL_MIN..Self::RTOL_MAX).contains(&self.rtol)
+            && self.atol.is_finite()
+            && self.atol >= 0.0
+    }
+
     /// Accepts `rtol` finite in `[RTOL_MIN, 1)` and `atol` finite and `>= 0`.
     /// (`atol == 0` is pure relative control; it fails only if a component is exactly 0
     /// with a non-zero error, which then shows as step-size underflow.)
     pub fn validate(&self) -> Result<(), SolverError> {
+        if self.is_valid() {
+            return Ok(());
+        }
         let Tolerances { rtol, atol } = *self;
         if !rtol.is_finite() || !(Self::RTOL_MIN..Self::RTOL_MAX).contains(&rtol) {
             return Err(SolverError::InvalidTolerances(format!(
@@ -498,7 +509,9 @@ impl<const N: usize> Integrator<N> {
     /// next step is then not shrunk by that clipping. On error (t, y) stay at the last good
     /// point and the last step's dense output stays usable.
     pub fn step<S: OdeSystem<N>>(&mut self, sys: &S, t_max: f64) -> Result<(), SolverError> {
-        self.tol.validate()?;
+        if !self.tol.is_valid() {
+            self.tol.validate()?;
+        }
         if !self.started {
             return Err(SolverError::NotStarted);
         }
@@ -656,6 +669,9 @@ impl<const N: usize> Integrator<N> {
         }
         if t == self.t_prev {
             return self.y_prev;
+        }
+        if self.method == Method::Taylor {
+            return taylor::value(self.coefficients(), self.order, t - self.t_prev);
         }
         State::<N>::from_fn(|i, _| self.interpolate(i, t))
     }

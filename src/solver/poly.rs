@@ -66,17 +66,25 @@ pub fn falls(c: &[f64], a: f64, b: f64, mut visit: impl FnMut(f64, f64) -> bool)
     };
     let d = &d[lead..n];
     // One pass for the cheap tests, which settle most steps without the O(n²) transform:
-    // on [0, 1], |d(x) − d0| ≤ Σ_{k≥1} |d_k| and |d'(x) − d1| ≤ Σ_{k≥2} k·|d_k|; and d(1).
-    let mut tail = 0.0;
-    let mut slope_tail = 0.0;
+    // on [0, 1], |d(x) − d0| ≤ Σ_{k≥1} |d_k|, |d'(x) − d1| ≤ Σ_{k≥2} k·|d_k| and
+    // |d''(x) − 2·d2| ≤ Σ_{k≥3} k·(k−1)·|d_k|; and d(1).
+    let (mut tail, mut slope_tail, mut curvature_tail) = (0.0, 0.0, 0.0);
     let mut end = d[0];
-    for (k, &v) in d.iter().enumerate().skip(1) {
-        tail += v.abs();
-        slope_tail += (k - 1) as f64 * v.abs();
+    let mut k = 1.0;
+    for &v in &d[1..] {
+        let m = v.abs();
+        tail += m;
+        slope_tail += k * m;
+        curvature_tail += k * (k - 1.0) * m;
         end += v;
+        k += 1.0;
     }
-    // Σ (k−1)|d_k| + Σ |d_k| over k ≥ 2 is Σ k|d_k| there.
-    let slope_tail = slope_tail + (tail - d.get(1).map_or(0.0, |v| v.abs()));
+    // Less the low terms the bounds leave out (within rounding of the larger sums, which the
+    // margins below cover where it matters: when a tail is close to the term it is tested
+    // against).
+    let at = |i: usize| d.get(i).map_or(0.0, |v| v.abs());
+    let slope_tail = slope_tail - at(1);
+    let curvature_tail = curvature_tail - 2.0 * at(2);
     if !(d[0].abs() + tail + slope_tail).is_finite() {
         return;
     }
@@ -99,17 +107,7 @@ pub fn falls(c: &[f64], a: f64, b: f64, mut visit: impl FnMut(f64, f64) -> bool)
     }
     // d is concave and starts positive (a flight decelerating towards the seat): where it is
     // positive is one interval from 0, so one fall at most, exactly when d(1) is not positive.
-    // (|d''(x) − 2·d2| ≤ Σ_{k≥3} k·(k−1)·|d_k|, summed only when the tests above failed.)
-    let concave = || {
-        let curvature_tail: f64 = d
-            .iter()
-            .enumerate()
-            .skip(3)
-            .map(|(k, v)| (k * (k - 1)) as f64 * v.abs())
-            .sum();
-        -2.0 * d[2] > (1.0 + EXCLUSION_MARGIN) * curvature_tail
-    };
-    if d[0] > 0.0 && d.len() > 2 && concave() {
+    if d[0] > 0.0 && d.len() > 2 && -2.0 * d[2] > (1.0 + EXCLUSION_MARGIN) * curvature_tail {
         if end <= 0.0 {
             to_time(0.0, 1.0);
         }

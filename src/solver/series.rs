@@ -31,6 +31,7 @@ pub fn sqrt(s: &[f64], x: &[f64], k: usize) -> f64 {
 
 /// Coefficient `k ≥ 1` of `s = √x` ([`sqrt`], given `x[k]` and `1 / (2·s[0])`) and of the
 /// product `a·s` ([`product`], given `a[0..=k]`), in one pass over the lower coefficients.
+/// The square's sum is symmetric (`s[j]·s[k−j]` twice), so only its first half is summed.
 #[inline]
 pub fn sqrt_and_product(
     s: &[f64],
@@ -40,9 +41,23 @@ pub fn sqrt_and_product(
     inverse_twice_s0: f64,
 ) -> (f64, f64) {
     let (inner, a) = (&s[1..k], &a[..=k]);
+    let half = (k - 1) / 2;
     let (mut square, mut times) = (0.0, 0.0);
-    for ((&sj, &aj), &s_kj) in inner.iter().zip(&a[1..k]).zip(inner.iter().rev()) {
+    for ((&sj, &aj), &s_kj) in inner[..half]
+        .iter()
+        .zip(&a[1..=half])
+        .zip(inner.iter().rev())
+    {
         square += sj * s_kj;
+        times += aj * s_kj;
+    }
+    // The middle term of an even order counts once.
+    let middle = if k % 2 == 0 { s[k / 2] * s[k / 2] } else { 0.0 };
+    let square = 2.0 * square + middle;
+    for (&aj, &s_kj) in a[half + 1..k]
+        .iter()
+        .zip(inner[..k - 1 - half].iter().rev())
+    {
         times += aj * s_kj;
     }
     let s_k = (x_k - square) * inverse_twice_s0;

@@ -56,16 +56,22 @@ pub(super) fn step_size<const N: usize>(c: &Coefficients<N>, p: usize, scale: &S
     h_last.min(h_prev)
 }
 
-/// [`step_size`] capped at `cap`: the cap itself when its last two terms are within the
-/// error scale (then Jorba–Zou's step is at least as long), found without the two powers.
+/// Whether the last two terms of the order-`p` polynomial at the step `cap` are within the
+/// error scale (then Jorba–Zou's step at that order is at least `cap`).
+fn cap_within<const N: usize>(c: &Coefficients<N>, p: usize, scale: &State<N>, cap: f64) -> bool {
+    let h_prev = cap.powi(p as i32 - 1);
+    term_within(c, p - 1, h_prev, scale) && term_within(c, p, h_prev * cap, scale)
+}
+
+/// [`step_size`] capped at `cap`: the cap itself when [`cap_within`], found without the two
+/// powers.
 fn capped_step_size<const N: usize>(
     c: &Coefficients<N>,
     p: usize,
     scale: &State<N>,
     cap: f64,
 ) -> f64 {
-    let h_prev = cap.powi(p as i32 - 1);
-    if term_within(c, p - 1, h_prev, scale) && term_within(c, p, h_prev * cap, scale) {
+    if cap_within(c, p, scale, cap) {
         cap
     } else {
         step_size(c, p, scale).min(cap)
@@ -101,6 +107,15 @@ pub(super) fn component<const N: usize>(c: &Coefficients<N>, p: usize, i: usize,
     let mut v = 0.0;
     for k in (0..=p).rev() {
         v = v * tau + c[k][i];
+    }
+    v
+}
+
+/// The polynomial at `τ`: every component of [`component`] in one Horner pass.
+pub(super) fn value<const N: usize>(c: &Coefficients<N>, p: usize, tau: f64) -> State<N> {
+    let mut v = c[p];
+    for ck in c[..p].iter().rev() {
+        v = v * tau + ck;
     }
     v
 }
@@ -159,31 +174,43 @@ impl<const N: usize> Integrator<N> {
         if !self.t.is_finite() || !all_finite(&self.y) {
             return Err(SolverError::NonFinite { t: self.t });
         }
-        // Jorba–Zou's order, or, for a step the caller caps (a short flight), two above the
-        // order the last such step needed: the series then costs O(p²) of a small p.
+        // Jorba–Zou's order, or, for a step the caller caps (a short flight), the order the last
+        // such step needed: the flights of a chatter sequence shrink, so it usually suffices
+        // and the series costs O(p²) of a small p. If the cap's last two terms at that order
+        // are not within the error scale, the series is expanded again at Jorba–Zou's order.
         let cap = if fixed.is_none() {
             self.h_next.take()
         } else {
             None
         };
         let p_full = self.jorba_zou_order();
-        let p = match cap {
-            Some(_) if self.order >= 2 => p_full.min(self.order + 2),
+        let mut p = match cap {
+            Some(_) if self.order >= 2 => p_full.min(self.order),
             _ => p_full,
         };
         // Into the spare buffer: on error the last step's polynomial stays as it was.
         let spare = 1 - self.active;
-        let c = &mut self.series[spare];
-        c[0] = self.y;
-        if !sys.series(self.t, &mut c[..=p]) {
-            return Err(SolverError::NoSeries);
-        }
-        self.stats.evaluations += 1;
+        let scale = loop {
+            let c = &mut self.series[spare];
+            c[0] = self.y;
+            if !sys.series(self.t, &mut c[..=p]) {
+                return Err(SolverError::NoSeries);
+            }
+            self.stats.evaluations += 1;
+            let c = &self.series[spare];
+            // One sum of magnitudes is finite exactly when every coefficient is (short of
+            // an overflow of the sum, which is no usable step either).
+            let magnitude: f64 = c[..=p].iter().map(|ck| ck.abs().sum()).sum();
+            if !magnitude.is_finite() {
+                return Err(SolverError::NonFinite { t: self.t });
+            }
+            let scale = error_scale(c, &self.tol, &self.w);
+            match cap {
+                Some(h) if p < p_full && !cap_within(c, p, &scale, h.min(H_MAX)) => p = p_full,
+                _ => break scale,
+            }
+        };
         let c = &self.series[spare];
-        if !c[..=p].iter().all(all_finite) {
-            return Err(SolverError::NonFinite { t: self.t });
-        }
-        let scale = error_scale(c, &self.tol, &self.w);
         let (h, t_new) = match fixed {
             Some(h) => (h, self.t + h),
             None => {
