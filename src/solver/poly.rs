@@ -43,22 +43,44 @@ pub fn falls(c: &[f64], a: f64, b: f64, mut visit: impl FnMut(f64, f64) -> bool)
     if n == 0 || a.is_nan() || b.is_nan() || a >= b {
         return;
     }
+    if c[0] != 0.0 {
+        // Before the shift (O(n²)) and the scaling: on [a, b], |p(τ) − c0| ≤ Σ_{k≥1} |c_k|·R^k
+        // with R = max(|a|, |b|), so p keeps the sign of c0 there if c0 dominates the bound
+        // (most steps, far from the function's zero).
+        let r = a.abs().max(b.abs());
+        let (mut bound, mut rk) = (0.0, 1.0);
+        for &ck in &c[1..n] {
+            rk *= r;
+            bound += ck.abs() * rk;
+        }
+        if c[0].is_finite() && bound.is_finite() && c[0].abs() > (1.0 + EXCLUSION_MARGIN) * bound {
+            if c[0] < 0.0 {
+                visit(a, a);
+            }
+            return;
+        }
+    }
     // d(x) = p(a + (b − a)·x): Taylor shift by a (repeated synthetic division), then scale.
     let mut d = [0.0; MAX_TERMS];
-    d[..n].copy_from_slice(&c[..n]);
-    if a != 0.0 {
+    let shifted = if a != 0.0 {
+        d[..n].copy_from_slice(&c[..n]);
         for i in 0..n {
             for k in (i..n - 1).rev() {
                 d[k] += a * d[k + 1];
             }
         }
-    }
+        &d
+    } else {
+        c
+    };
     let width = b - a;
     let mut scale = 1.0;
-    for v in d.iter_mut().take(n) {
-        *v *= scale;
+    let mut scaled = [0.0; MAX_TERMS];
+    for (v, &s) in scaled.iter_mut().zip(&shifted[..n]) {
+        *v = s * scale;
         scale *= width;
     }
+    let d = scaled;
     // A root exactly at x = 0 (the lift right after an impact): divide it out; the quotient
     // has the sign of d on (0, 1].
     let Some(lead) = d[..n].iter().position(|&v| v != 0.0) else {
@@ -388,6 +410,17 @@ mod tests {
         assert_eq!(first_fall(&c, 0.0, 1.0), Some((0.0, 1.0)));
         assert!(horner(&c, 1.0) <= 0.0);
         assert_eq!(first_fall(&[0.5, 1.0, -1.2, 0.01], 0.0, 1.0), None);
+        // On a piece away from 0, a dominant constant term settles it before the shift:
+        // negative throughout gives the piece's start alone, positive nothing.
+        let mut seen = Vec::new();
+        falls(&[-1.0, 0.3, -0.2], 0.5, 1.0, |lo, hi| {
+            seen.push((lo, hi));
+            true
+        });
+        assert_eq!(seen, vec![(0.5, 0.5)]);
+        assert_eq!(first_fall(&[1.0, 0.3, -0.2], 0.5, 1.0), None);
+        // Not dominant on the piece (1 − 2τ falls at 0.5): the shift and the tests find it.
+        assert_eq!(first_fall(&[1.0, -2.0], 0.25, 1.0), Some((0.25, 1.0)));
         // Not monotone (a dip and a rise): the subdivision finds the one fall at 0.3.
         let c = from_roots(1.0, &[0.3, 0.7]);
         let (lo, hi) = first_fall(&c, 0.0, 1.0).unwrap();
@@ -412,27 +445,30 @@ mod tests {
             let c: Vec<f64> = (0..n)
                 .map(|k| (2.0 * uniform() - 1.0) * decay.powi(k as i32))
                 .collect();
-            let grid = 20_000;
-            let value = |i: usize| horner(&c, i as f64 / grid as f64);
-            let mut expected = Vec::new();
-            for i in 1..=grid {
-                if value(i - 1) > 0.0 && value(i) <= 0.0 {
-                    expected.push(i as f64 / grid as f64);
+            // The whole of [0, 1], and a piece of it (shifted: the bound before the shift).
+            for (a, b) in [(0.0, 1.0), (0.3, 0.8)] {
+                let grid = 20_000;
+                let at = |i: usize| a + (b - a) * i as f64 / grid as f64;
+                let mut expected = Vec::new();
+                for i in 1..=grid {
+                    if horner(&c, at(i - 1)) > 0.0 && horner(&c, at(i)) <= 0.0 {
+                        expected.push(at(i));
+                    }
                 }
-            }
-            let mut seen = Vec::new();
-            falls(&c, 0.0, 1.0, |lo, hi| {
-                seen.push((lo, hi));
-                true
-            });
-            let seen: Vec<_> = seen.into_iter().filter(|&(lo, hi)| hi > lo).collect();
-            assert_eq!(seen.len(), expected.len(), "case {case}: {c:?} {seen:?}");
-            for ((lo, hi), x) in seen.iter().zip(&expected) {
-                let step = 1.0 / grid as f64;
-                assert!(
-                    *lo <= *x && x - step <= *hi,
-                    "case {case}: [{lo}, {hi}] vs {x}"
-                );
+                let mut seen = Vec::new();
+                falls(&c, a, b, |lo, hi| {
+                    seen.push((lo, hi));
+                    true
+                });
+                let seen: Vec<_> = seen.into_iter().filter(|&(lo, hi)| hi > lo).collect();
+                assert_eq!(seen.len(), expected.len(), "case {case}: {c:?} {seen:?}");
+                for ((lo, hi), x) in seen.iter().zip(&expected) {
+                    let step = (b - a) / grid as f64;
+                    assert!(
+                        *lo <= *x && x - step <= *hi,
+                        "case {case}: [{lo}, {hi}] vs {x}"
+                    );
+                }
             }
         }
     }

@@ -40,13 +40,14 @@ pub fn sqrt_and_product(
     k: usize,
     inverse_twice_s0: f64,
 ) -> (f64, f64) {
-    let (inner, a) = (&s[1..k], &a[..=k]);
+    let (s, a) = (&s[..k], &a[..=k]);
     let half = (k - 1) / 2;
     let (mut square, mut times) = (0.0, 0.0);
-    for ((&sj, &aj), &s_kj) in inner[..half]
+    // j = 1..=half: both sums; s[k − j] runs from k − 1 down.
+    for ((&sj, &aj), &s_kj) in s[1..=half]
         .iter()
         .zip(&a[1..=half])
-        .zip(inner.iter().rev())
+        .zip(s[k - half..].iter().rev())
     {
         square += sj * s_kj;
         times += aj * s_kj;
@@ -54,10 +55,8 @@ pub fn sqrt_and_product(
     // The middle term of an even order counts once.
     let middle = if k % 2 == 0 { s[k / 2] * s[k / 2] } else { 0.0 };
     let square = 2.0 * square + middle;
-    for (&aj, &s_kj) in a[half + 1..k]
-        .iter()
-        .zip(inner[..k - 1 - half].iter().rev())
-    {
+    // j = half + 1..k: the product alone; s[k − j] runs from k − half − 1 down to 1.
+    for (&aj, &s_kj) in a[half + 1..k].iter().zip(s[1..k - half].iter().rev()) {
         times += aj * s_kj;
     }
     let s_k = (x_k - square) * inverse_twice_s0;
