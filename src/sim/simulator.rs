@@ -552,7 +552,8 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         let c = integ.polynomial()?;
         let n = c.len().min(MAX_TERMS);
         // The lift's and the velocity's polynomials, contiguous, for the isolation and the
-        // refinement (the same Horner sums as the dense output's, so the same values).
+        // refinement (evaluated by even and odd parts: the refinement's evaluations follow
+        // one another, so their latency is its cost; the impact state is set on the seat).
         let mut lift = [0.0; MAX_TERMS];
         let mut velocity = [0.0; MAX_TERMS];
         for ((l, v), ck) in lift.iter_mut().zip(velocity.iter_mut()).zip(c) {
@@ -574,18 +575,17 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
                 return (y1[LIFT], y1[VELOCITY]);
             }
             let tau = t - t0;
-            let (mut l, mut v) = (0.0, 0.0);
-            for (&lk, &vk) in lift.iter().zip(velocity).rev() {
-                l = l * tau + lk;
-                v = v * tau + vk;
-            }
+            let (l, v) = (
+                series::horner_even_odd(lift, tau),
+                series::horner_even_odd(velocity, tau),
+            );
             (if t == t0 && l == 0.0 { 1.0 } else { l }, v)
         };
         let lift_at = |t: f64| {
             if t == t1 {
                 return y1[LIFT];
             }
-            let l = series::horner(lift, t - t0);
+            let l = series::horner_even_odd(lift, t - t0);
             if t == t0 && l == 0.0 { 1.0 } else { l }
         };
         // Rounding may leave an end of the isolated bracket on the wrong side: widen it to the

@@ -103,6 +103,25 @@ pub fn horner(c: &[f64], tau: f64) -> f64 {
     v
 }
 
+/// Evaluates `Σ c[k]·τ^k` as `E(τ²) + τ·O(τ²)`, its even and odd parts: two Horner chains of
+/// half the length, which the processor runs side by side. The value of [`horner`] up to
+/// rounding in about half the latency, for a search whose evaluations follow one another.
+#[inline]
+pub fn horner_even_odd(c: &[f64], tau: f64) -> f64 {
+    let tau2 = tau * tau;
+    let pairs = c.chunks_exact(2);
+    // An odd number of coefficients leaves the highest, of even degree, to start with.
+    let (mut even, mut odd) = match pairs.remainder() {
+        [top] => (*top, 0.0),
+        _ => (0.0, 0.0),
+    };
+    for pair in pairs.rev() {
+        even = even * tau2 + pair[0];
+        odd = odd * tau2 + pair[1];
+    }
+    even + tau * odd
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -136,6 +155,18 @@ mod tests {
         let c: Vec<f64> = (0..3).map(|k| product(&a, &b, k)).collect();
         assert_eq!(c, vec![1.0, 0.0, -1.0]);
         assert_eq!(horner(&[1.0, 2.0, 3.0], 2.0), 17.0);
+        // Both parities of length, against Horner.
+        assert_eq!(horner_even_odd(&[1.0, 2.0, 3.0], 2.0), 17.0);
+        assert_eq!(horner_even_odd(&[1.0, 2.0, 3.0, -1.0], 2.0), 9.0);
+        assert_eq!(horner_even_odd(&[], 2.0), 0.0);
+        let c = [0.3, -1.2, 0.7, 0.05, -0.01, 2e-3, -4e-4, 1e-5, 3e-6];
+        for tau in [-0.9, 0.01, 0.37, 1.5] {
+            let (a, b) = (horner(&c, tau), horner_even_odd(&c, tau));
+            assert!(
+                (a - b).abs() <= 1e-15 * c.iter().map(|v| v.abs()).sum::<f64>(),
+                "{a} {b}"
+            );
+        }
         assert_eq!(integrate(6.0, 2), 2.0);
     }
 }

@@ -51,9 +51,11 @@ pub(super) fn step_size<const N: usize>(c: &Coefficients<N>, p: usize, scale: &S
         r_last = r_last.max(ratio(c[p][i].abs(), scale[i]));
         r_prev = r_prev.max(ratio(c[p - 1][i].abs(), scale[i]));
     }
-    let h_last = r_last.powf(-1.0 / p as f64);
-    let h_prev = r_prev.powf(-1.0 / (p - 1) as f64);
-    h_last.min(h_prev)
+    // min(r_last^(−1/p), r_prev^(−1/(p−1))) with two logarithms and one exponential, cheaper
+    // than two powers (r = 0 gives an infinite step, r = ∞ a zero one, as the powers would).
+    let log_last = -r_last.ln() / p as f64;
+    let log_prev = -r_prev.ln() / (p - 1) as f64;
+    log_last.min(log_prev).exp()
 }
 
 /// Whether the last two terms of the order-`p` polynomial at the step `cap` are within the
