@@ -733,7 +733,7 @@ fn refine_impact(
     start: f64,
 ) -> Option<f64> {
     // Newton on the dense output, the lift's rate being the velocity, narrows the bracket
-    // in two or three evaluations; a walk over single doubles then closes it.
+    // in two or three evaluations; the bracketing search then closes it to adjacent doubles.
     let (mut lo, mut f_lo, mut hi, mut f_hi) = (a, lift_a, b, lift_b);
     let (mut t, (mut g, mut rate)) = if start > a && start < b {
         (start, lift_and_rate(start))
@@ -758,30 +758,33 @@ fn refine_impact(
         t = next;
         (g, rate) = lift_and_rate(next);
     }
-    // Newton ends on an end of the bracket, within a few doubles of the root: step one double
-    // at a time towards the other end until the lift changes sign, which closes the bracket
-    // to adjacent doubles as the bracketing search would, in one or two evaluations. Should
-    // rounding keep it from closing in a few, the bracketing search takes the rest.
-    for _ in 0..ULP_WALK {
-        let next = if t == lo {
-            lo.next_up()
+    // Newton ends on an end of the bracket, usually next to the sign change: if the next
+    // double towards the other end is across it, the bracket is closed in one evaluation.
+    let next = if t == lo {
+        lo.next_up()
+    } else {
+        hi.next_down()
+    };
+    if !(next > lo && next < hi) {
+        return Some(hi);
+    }
+    let f_next = lift(next);
+    if (t == lo) != (f_next > 0.0) {
+        return Some(if f_next > 0.0 { hi } else { next });
+    }
+    // Otherwise Newton approached from one side: probe a few ulps to the other, so the
+    // bracketing search starts from a bracket that narrow rather than from the far end.
+    // (Walking on over single doubles instead, tried, moves grazing impacts within their
+    // rounding band enough to fail the 1-D map's fit, tests/analysis_map.rs.)
+    let probe = 4.0 * f64::EPSILON * t.abs().max(f64::MIN_POSITIVE);
+    let other = if g > 0.0 { t + probe } else { t - probe };
+    if other > lo && other < hi {
+        let f_other = lift(other);
+        if f_other > 0.0 {
+            (lo, f_lo) = (other, f_other);
         } else {
-            hi.next_down()
-        };
-        if !(next > lo && next < hi) {
-            return Some(hi);
+            (hi, f_hi) = (other, f_other);
         }
-        let f_next = lift(next);
-        if f_next > 0.0 {
-            (lo, f_lo) = (next, f_next);
-        } else {
-            (hi, f_hi) = (next, f_next);
-        }
-        if (t == lo) != (f_next > 0.0) {
-            // The sign changed between `t` and `next`: they are adjacent.
-            return Some(hi);
-        }
-        t = next;
     }
     let found = root::find_root(lift, lo, hi, f_lo, f_hi, RootOptions::default());
     match found {
@@ -789,10 +792,6 @@ fn refine_impact(
         Err(_) => None,
     }
 }
-
-/// The most single-double steps [`refine_impact`] takes after Newton before it hands the
-/// bracket to the bracketing search.
-const ULP_WALK: u32 = 4;
 
 /// The sign change of `f` on `[a, b]`, located to adjacent doubles; `None` if there is none.
 fn crossing(f: impl FnMut(f64) -> f64, a: f64, b: f64) -> Option<Root> {
