@@ -53,7 +53,11 @@ pub fn sqrt_and_product(
         times += aj * s_kj;
     }
     // The middle term of an even order counts once.
-    let middle = if k % 2 == 0 { s[k / 2] * s[k / 2] } else { 0.0 };
+    let middle = if k.is_multiple_of(2) {
+        s[k / 2] * s[k / 2]
+    } else {
+        0.0
+    };
     let square = 2.0 * square + middle;
     // j = half + 1..k: the product alone; s[k − j] runs from k − half − 1 down to 1.
     for (&aj, &s_kj) in a[half + 1..k].iter().zip(s[1..k - half].iter().rev()) {
