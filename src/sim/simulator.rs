@@ -542,7 +542,8 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         if !(lift(a) > 0.0 && lift(b) <= 0.0) {
             return None;
         }
-        let lift_and_rate = |t: f64| (lift(t), integ.dense_component(VELOCITY, t));
+        // No curvature at hand: Halley's iteration is Newton's.
+        let lift_and_rate = |t: f64| (lift(t), integ.dense_component(VELOCITY, t), 0.0);
         refine_impact(lift, lift_and_rate, (a, lift(a)), (b, lift(b)), b)
     }
 
@@ -560,7 +561,13 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             *l = ck[LIFT];
             *v = ck[VELOCITY];
         }
+        // The lift's curvature, for Halley's iteration: the velocity's derivative.
+        let mut curvature = [0.0; MAX_TERMS];
+        for (k, a) in curvature.iter_mut().enumerate().take(n - 1) {
+            *a = (k + 1) as f64 * velocity[k + 1];
+        }
         let (lift, velocity) = (&lift[..n], &velocity[..n]);
+        let curvature = &curvature[..n - 1];
         let (t0, t1) = (integ.t_prev(), integ.t());
         let (lo, hi) = poly::first_fall(lift, 0.0, t1 - t0)?;
         if hi == lo {
@@ -571,15 +578,16 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         // A step from the seat starts at a root, divided out by the isolation: the lift counts
         // as positive there (it is just after).
         let lift_and_rate = |t: f64| {
-            if t == t1 {
-                return (y1[LIFT], y1[VELOCITY]);
-            }
             let tau = t - t0;
+            let a = series::horner_even_odd(curvature, tau);
+            if t == t1 {
+                return (y1[LIFT], y1[VELOCITY], a);
+            }
             let (l, v) = (
                 series::horner_even_odd(lift, tau),
                 series::horner_even_odd(velocity, tau),
             );
-            (if t == t0 && l == 0.0 { 1.0 } else { l }, v)
+            (if t == t0 && l == 0.0 { 1.0 } else { l }, v, a)
         };
         let lift_at = |t: f64| {
             if t == t1 {
@@ -727,18 +735,20 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
 /// the lift alone and with its rate at any time, and where Newton starts (`b` unless inside).
 fn refine_impact(
     lift: impl Fn(f64) -> f64,
-    lift_and_rate: impl Fn(f64) -> (f64, f64),
+    lift_and_rate: impl Fn(f64) -> (f64, f64, f64),
     (a, lift_a): (f64, f64),
     (b, lift_b): (f64, f64),
     start: f64,
 ) -> Option<f64> {
-    // Newton on the dense output, the lift's rate being the velocity, narrows the bracket
-    // in two or three evaluations; the bracketing search then closes it to adjacent doubles.
+    // Halley on the dense output (Newton where the curvature is not given), the lift's rate
+    // being the velocity, narrows the bracket in two or three evaluations; the bracketing
+    // search then closes it to adjacent doubles.
     let (mut lo, mut f_lo, mut hi, mut f_hi) = (a, lift_a, b, lift_b);
-    let (mut t, (mut g, mut rate)) = if start > a && start < b {
+    let (mut t, (mut g, mut rate, mut bend)) = if start > a && start < b {
         (start, lift_and_rate(start))
     } else {
-        (b, (lift_b, lift_and_rate(b).1))
+        let (_, rate, bend) = lift_and_rate(b);
+        (b, (lift_b, rate, bend))
     };
     for i in 0..5 {
         if i > 0 || t != b {
@@ -751,12 +761,19 @@ fn refine_impact(
         if i == 4 {
             break;
         }
-        let next = t - g / rate;
+        // Halley: g·g' / (g'² − g·g''/2), Newton's g / g' if the denominator is not positive.
+        let denominator = rate * rate - 0.5 * g * bend;
+        let correction = if denominator > 0.0 && denominator.is_finite() {
+            g * rate / denominator
+        } else {
+            g / rate
+        };
+        let next = t - correction;
         if !(next > lo && next < hi) {
             break;
         }
         t = next;
-        (g, rate) = lift_and_rate(next);
+        (g, rate, bend) = lift_and_rate(next);
     }
     // Newton ends on an end of the bracket, usually next to the sign change: if the next
     // double towards the other end is across it, the bracket is closed in one evaluation.
