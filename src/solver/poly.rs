@@ -43,22 +43,44 @@ pub fn falls(c: &[f64], a: f64, b: f64, mut visit: impl FnMut(f64, f64) -> bool)
     if n == 0 || a.is_nan() || b.is_nan() || a >= b {
         return;
     }
+    if c[0] != 0.0 {
+        // Before the shift (O(n²)) and the scaling: on [a, b], |p(τ) − c0| ≤ Σ_{k≥1} |c_k|·R^k
+        // with R = max(|a|, |b|), so p keeps the sign of c0 there if c0 dominates the bound
+        // (most steps, far from the function's zero).
+        let r = a.abs().max(b.abs());
+        let (mut bound, mut rk) = (0.0, 1.0);
+        for &ck in &c[1..n] {
+            rk *= r;
+            bound += ck.abs() * rk;
+        }
+        if c[0].is_finite() && bound.is_finite() && c[0].abs() > (1.0 + EXCLUSION_MARGIN) * bound {
+            if c[0] < 0.0 {
+                visit(a, a);
+            }
+            return;
+        }
+    }
     // d(x) = p(a + (b − a)·x): Taylor shift by a (repeated synthetic division), then scale.
     let mut d = [0.0; MAX_TERMS];
-    d[..n].copy_from_slice(&c[..n]);
-    if a != 0.0 {
+    let shifted = if a != 0.0 {
+        d[..n].copy_from_slice(&c[..n]);
         for i in 0..n {
             for k in (i..n - 1).rev() {
                 d[k] += a * d[k + 1];
             }
         }
-    }
+        &d
+    } else {
+        c
+    };
     let width = b - a;
     let mut scale = 1.0;
-    for v in d.iter_mut().take(n) {
-        *v *= scale;
+    let mut scaled = [0.0; MAX_TERMS];
+    for (v, &s) in scaled.iter_mut().zip(&shifted[..n]) {
+        *v = s * scale;
         scale *= width;
     }
+    let d = scaled;
     // A root exactly at x = 0 (the lift right after an impact): divide it out; the quotient
     // has the sign of d on (0, 1].
     let Some(lead) = d[..n].iter().position(|&v| v != 0.0) else {
@@ -66,17 +88,25 @@ pub fn falls(c: &[f64], a: f64, b: f64, mut visit: impl FnMut(f64, f64) -> bool)
     };
     let d = &d[lead..n];
     // One pass for the cheap tests, which settle most steps without the O(n²) transform:
-    // on [0, 1], |d(x) − d0| ≤ Σ_{k≥1} |d_k| and |d'(x) − d1| ≤ Σ_{k≥2} k·|d_k|; and d(1).
-    let mut tail = 0.0;
-    let mut slope_tail = 0.0;
+    // on [0, 1], |d(x) − d0| ≤ Σ_{k≥1} |d_k|, |d'(x) − d1| ≤ Σ_{k≥2} k·|d_k| and
+    // |d''(x) − 2·d2| ≤ Σ_{k≥3} k·(k−1)·|d_k|; and d(1).
+    let (mut tail, mut slope_tail, mut curvature_tail) = (0.0, 0.0, 0.0);
     let mut end = d[0];
-    for (k, &v) in d.iter().enumerate().skip(1) {
-        tail += v.abs();
-        slope_tail += (k - 1) as f64 * v.abs();
+    let mut k = 1.0;
+    for &v in &d[1..] {
+        let m = v.abs();
+        tail += m;
+        slope_tail += k * m;
+        curvature_tail += k * (k - 1.0) * m;
         end += v;
+        k += 1.0;
     }
-    // Σ (k−1)|d_k| + Σ |d_k| over k ≥ 2 is Σ k|d_k| there.
-    let slope_tail = slope_tail + (tail - d.get(1).map_or(0.0, |v| v.abs()));
+    // Less the low terms the bounds leave out (within rounding of the larger sums, which the
+    // margins below cover where it matters: when a tail is close to the term it is tested
+    // against).
+    let at = |i: usize| d.get(i).map_or(0.0, |v| v.abs());
+    let slope_tail = slope_tail - at(1);
+    let curvature_tail = curvature_tail - 2.0 * at(2);
     if !(d[0].abs() + tail + slope_tail).is_finite() {
         return;
     }
@@ -99,17 +129,7 @@ pub fn falls(c: &[f64], a: f64, b: f64, mut visit: impl FnMut(f64, f64) -> bool)
     }
     // d is concave and starts positive (a flight decelerating towards the seat): where it is
     // positive is one interval from 0, so one fall at most, exactly when d(1) is not positive.
-    // (|d''(x) − 2·d2| ≤ Σ_{k≥3} k·(k−1)·|d_k|, summed only when the tests above failed.)
-    let concave = || {
-        let curvature_tail: f64 = d
-            .iter()
-            .enumerate()
-            .skip(3)
-            .map(|(k, v)| (k * (k - 1)) as f64 * v.abs())
-            .sum();
-        -2.0 * d[2] > (1.0 + EXCLUSION_MARGIN) * curvature_tail
-    };
-    if d[0] > 0.0 && d.len() > 2 && concave() {
+    if d[0] > 0.0 && d.len() > 2 && -2.0 * d[2] > (1.0 + EXCLUSION_MARGIN) * curvature_tail {
         if end <= 0.0 {
             to_time(0.0, 1.0);
         }
@@ -390,6 +410,17 @@ mod tests {
         assert_eq!(first_fall(&c, 0.0, 1.0), Some((0.0, 1.0)));
         assert!(horner(&c, 1.0) <= 0.0);
         assert_eq!(first_fall(&[0.5, 1.0, -1.2, 0.01], 0.0, 1.0), None);
+        // On a piece away from 0, a dominant constant term settles it before the shift:
+        // negative throughout gives the piece's start alone, positive nothing.
+        let mut seen = Vec::new();
+        falls(&[-1.0, 0.3, -0.2], 0.5, 1.0, |lo, hi| {
+            seen.push((lo, hi));
+            true
+        });
+        assert_eq!(seen, vec![(0.5, 0.5)]);
+        assert_eq!(first_fall(&[1.0, 0.3, -0.2], 0.5, 1.0), None);
+        // Not dominant on the piece (1 − 2τ falls at 0.5): the shift and the tests find it.
+        assert_eq!(first_fall(&[1.0, -2.0], 0.25, 1.0), Some((0.25, 1.0)));
         // Not monotone (a dip and a rise): the subdivision finds the one fall at 0.3.
         let c = from_roots(1.0, &[0.3, 0.7]);
         let (lo, hi) = first_fall(&c, 0.0, 1.0).unwrap();
@@ -414,27 +445,30 @@ mod tests {
             let c: Vec<f64> = (0..n)
                 .map(|k| (2.0 * uniform() - 1.0) * decay.powi(k as i32))
                 .collect();
-            let grid = 20_000;
-            let value = |i: usize| horner(&c, i as f64 / grid as f64);
-            let mut expected = Vec::new();
-            for i in 1..=grid {
-                if value(i - 1) > 0.0 && value(i) <= 0.0 {
-                    expected.push(i as f64 / grid as f64);
+            // The whole of [0, 1], and a piece of it (shifted: the bound before the shift).
+            for (a, b) in [(0.0, 1.0), (0.3, 0.8)] {
+                let grid = 20_000;
+                let at = |i: usize| a + (b - a) * i as f64 / grid as f64;
+                let mut expected = Vec::new();
+                for i in 1..=grid {
+                    if horner(&c, at(i - 1)) > 0.0 && horner(&c, at(i)) <= 0.0 {
+                        expected.push(at(i));
+                    }
                 }
-            }
-            let mut seen = Vec::new();
-            falls(&c, 0.0, 1.0, |lo, hi| {
-                seen.push((lo, hi));
-                true
-            });
-            let seen: Vec<_> = seen.into_iter().filter(|&(lo, hi)| hi > lo).collect();
-            assert_eq!(seen.len(), expected.len(), "case {case}: {c:?} {seen:?}");
-            for ((lo, hi), x) in seen.iter().zip(&expected) {
-                let step = 1.0 / grid as f64;
-                assert!(
-                    *lo <= *x && x - step <= *hi,
-                    "case {case}: [{lo}, {hi}] vs {x}"
-                );
+                let mut seen = Vec::new();
+                falls(&c, a, b, |lo, hi| {
+                    seen.push((lo, hi));
+                    true
+                });
+                let seen: Vec<_> = seen.into_iter().filter(|&(lo, hi)| hi > lo).collect();
+                assert_eq!(seen.len(), expected.len(), "case {case}: {c:?} {seen:?}");
+                for ((lo, hi), x) in seen.iter().zip(&expected) {
+                    let step = (b - a) / grid as f64;
+                    assert!(
+                        *lo <= *x && x - step <= *hi,
+                        "case {case}: [{lo}, {hi}] vs {x}"
+                    );
+                }
             }
         }
     }

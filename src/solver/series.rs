@@ -31,6 +31,7 @@ pub fn sqrt(s: &[f64], x: &[f64], k: usize) -> f64 {
 
 /// Coefficient `k ≥ 1` of `s = √x` ([`sqrt`], given `x[k]` and `1 / (2·s[0])`) and of the
 /// product `a·s` ([`product`], given `a[0..=k]`), in one pass over the lower coefficients.
+/// The square's sum is symmetric (`s[j]·s[k−j]` twice), so only its first half is summed.
 #[inline]
 pub fn sqrt_and_product(
     s: &[f64],
@@ -39,10 +40,27 @@ pub fn sqrt_and_product(
     k: usize,
     inverse_twice_s0: f64,
 ) -> (f64, f64) {
-    let (inner, a) = (&s[1..k], &a[..=k]);
+    let (s, a) = (&s[..k], &a[..=k]);
+    let half = (k - 1) / 2;
     let (mut square, mut times) = (0.0, 0.0);
-    for ((&sj, &aj), &s_kj) in inner.iter().zip(&a[1..k]).zip(inner.iter().rev()) {
+    // j = 1..=half: both sums; s[k − j] runs from k − 1 down.
+    for ((&sj, &aj), &s_kj) in s[1..=half]
+        .iter()
+        .zip(&a[1..=half])
+        .zip(s[k - half..].iter().rev())
+    {
         square += sj * s_kj;
+        times += aj * s_kj;
+    }
+    // The middle term of an even order counts once.
+    let middle = if k.is_multiple_of(2) {
+        s[k / 2] * s[k / 2]
+    } else {
+        0.0
+    };
+    let square = 2.0 * square + middle;
+    // j = half + 1..k: the product alone; s[k − j] runs from k − half − 1 down to 1.
+    for (&aj, &s_kj) in a[half + 1..k].iter().zip(s[1..k - half].iter().rev()) {
         times += aj * s_kj;
     }
     let s_k = (x_k - square) * inverse_twice_s0;
@@ -89,6 +107,25 @@ pub fn horner(c: &[f64], tau: f64) -> f64 {
     v
 }
 
+/// Evaluates `Σ c[k]·τ^k` as `E(τ²) + τ·O(τ²)`, its even and odd parts: two Horner chains of
+/// half the length, which the processor runs side by side. The value of [`horner`] up to
+/// rounding in about half the latency, for a search whose evaluations follow one another.
+#[inline]
+pub fn horner_even_odd(c: &[f64], tau: f64) -> f64 {
+    let tau2 = tau * tau;
+    let pairs = c.chunks_exact(2);
+    // An odd number of coefficients leaves the highest, of even degree, to start with.
+    let (mut even, mut odd) = match pairs.remainder() {
+        [top] => (*top, 0.0),
+        _ => (0.0, 0.0),
+    };
+    for pair in pairs.rev() {
+        even = even * tau2 + pair[0];
+        odd = odd * tau2 + pair[1];
+    }
+    even + tau * odd
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -122,6 +159,18 @@ mod tests {
         let c: Vec<f64> = (0..3).map(|k| product(&a, &b, k)).collect();
         assert_eq!(c, vec![1.0, 0.0, -1.0]);
         assert_eq!(horner(&[1.0, 2.0, 3.0], 2.0), 17.0);
+        // Both parities of length, against Horner.
+        assert_eq!(horner_even_odd(&[1.0, 2.0, 3.0], 2.0), 17.0);
+        assert_eq!(horner_even_odd(&[1.0, 2.0, 3.0, -1.0], 2.0), 9.0);
+        assert_eq!(horner_even_odd(&[], 2.0), 0.0);
+        let c = [0.3, -1.2, 0.7, 0.05, -0.01, 2e-3, -4e-4, 1e-5, 3e-6];
+        for tau in [-0.9, 0.01, 0.37, 1.5] {
+            let (a, b) = (horner(&c, tau), horner_even_odd(&c, tau));
+            assert!(
+                (a - b).abs() <= 1e-15 * c.iter().map(|v| v.abs()).sum::<f64>(),
+                "{a} {b}"
+            );
+        }
         assert_eq!(integrate(6.0, 2), 2.0);
     }
 }
