@@ -122,8 +122,8 @@ pub enum Stop {
     Failed {
         reason: String,
     },
-    /// Lost at a grazing past the border, where the branch across grazings took over from its
-    /// last point (`grazing::continue_from`): why the plain branch stopped.
+    /// Past the border, at the first change in the impacts per return, where the branch
+    /// across grazings took over from its last point (`grazing::continue_from`).
     HandedOver {
         reason: String,
     },
@@ -668,6 +668,17 @@ fn detect(runner: &mut Runner, a: &Node, b: &Node, index: usize) -> Vec<SpecialP
     found
 }
 
+/// What the plain branch does where the impacts per return change between two points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AtGrazing {
+    /// Locate the grazing by bisection and go on; where it cannot be located the step may
+    /// have landed on another piece of the family, and the branch stops with that reason.
+    Locate,
+    /// Past the border, stop at the first change (`Stop::HandedOver`, the point before it
+    /// the last): the branch across grazings takes over from there and locates it.
+    HandOver,
+}
+
 /// Continues the branch through the fixed point `start` of `setup` (its parameter value the
 /// start), first towards `settings.to` or along `direction` when given.
 pub fn continue_branch(
@@ -675,6 +686,17 @@ pub fn continue_branch(
     start: &FixedPoint,
     settings: &Settings,
     direction: Option<Vector3<f64>>,
+) -> Result<Branch, ContinuationError> {
+    continue_branch_with(setup, start, settings, direction, AtGrazing::Locate)
+}
+
+/// [`continue_branch`], with the policy at a change in the impacts per return.
+pub fn continue_branch_with(
+    setup: &MapSetup,
+    start: &FixedPoint,
+    settings: &Settings,
+    direction: Option<Vector3<f64>>,
+    at_grazing: AtGrazing,
 ) -> Result<Branch, ContinuationError> {
     settings.validate()?;
     setup.validate()?;
@@ -706,48 +728,94 @@ pub fn continue_branch(
         }
         let predicted = node.u + node.tangent * h;
         let corrected = runner.correct(&predicted, &node.tangent);
-        let refused = match corrected {
-            Ok((u, map, iterations)) => {
-                let t = tangent(&map, &node.tangent);
-                let cosine = t.dot(&node.tangent);
-                if (u - node.u).dot(&node.tangent) <= 0.0 {
-                    Some("the corrector went backwards along the branch".to_owned())
-                } else if cosine < settings.min_turn_cosine {
-                    Some(format!(
-                        "the tangent turned too sharply (cosine {cosine:.3})"
-                    ))
-                } else {
-                    let next = Node {
-                        u,
-                        map,
-                        tangent: t,
-                        iterations,
-                    };
-                    let index = points.len() - 1;
-                    special.extend(detect(&mut runner, &node, &next, index));
-                    let folds = node.tangent[2] * next.tangent[2] < 0.0;
-                    let has_fold = special.iter().any(|s: &SpecialPoint| {
-                        s.point.index == index && s.kind == SpecialKind::SaddleNode
-                    });
-                    if folds && !has_fold {
-                        warnings.push(format!(
+        let refused =
+            match corrected {
+                Ok((u, map, iterations)) => {
+                    let t = tangent(&map, &node.tangent);
+                    let cosine = t.dot(&node.tangent);
+                    if (u - node.u).dot(&node.tangent) <= 0.0 {
+                        Some("the corrector went backwards along the branch".to_owned())
+                    } else if cosine < settings.min_turn_cosine {
+                        Some(format!(
+                            "the tangent turned too sharply (cosine {cosine:.3})"
+                        ))
+                    } else {
+                        let next = Node {
+                            u,
+                            map,
+                            tangent: t,
+                            iterations,
+                        };
+                        let index = points.len() - 1;
+                        let past_border = special
+                            .iter()
+                            .any(|s: &SpecialPoint| s.kind == SpecialKind::Border)
+                            && node.map.complete_chatters == 0
+                            && next.map.complete_chatters == 0;
+                        if at_grazing == AtGrazing::HandOver
+                            && past_border
+                            && node.map.impacts != next.map.impacts
+                        {
+                            break Stop::HandedOver {
+                                reason: format!(
+                                    "the impacts per return change {:?} → {:?} between point \
+                                 {index} ({parameter} = {}) and the next step ({parameter} = \
+                                 {}): the branch across grazings takes over from point {index}",
+                                    node.map.impacts, next.map.impacts, node.u[2], next.u[2]
+                                ),
+                            };
+                        }
+                        let found = detect(&mut runner, &node, &next, index);
+                        // A grazing that cannot be located between two points: the corrector may
+                        // have landed on another piece of the family (measured from 0.0195 with
+                        // the default steps: past 0.02006 it follows an unstable family the
+                        // simulator does not connect to). Stop there, the last good point kept.
+                        if let Some(g) = found
+                            .iter()
+                            .find(|s| s.kind == SpecialKind::Grazing && !s.located)
+                        {
+                            let g = g.clone();
+                            special.extend(found.into_iter().filter(|s| {
+                                (s.value - node.u[2]).abs() < (g.value - node.u[2]).abs()
+                            }));
+                            let [a, b] = g.bracket;
+                            special.push(g.clone());
+                            break Stop::Failed {
+                                reason: format!(
+                                    "lost the branch after point {index} ({parameter} = {}): it \
+                                 jumped across a grazing at {parameter} ∈ [{}, {}] ({}); \
+                                 rerun with --through-grazings",
+                                    node.u[2],
+                                    a.min(b),
+                                    a.max(b),
+                                    g.detail
+                                ),
+                            };
+                        }
+                        special.extend(found);
+                        let folds = node.tangent[2] * next.tangent[2] < 0.0;
+                        let has_fold = special.iter().any(|s: &SpecialPoint| {
+                            s.point.index == index && s.kind == SpecialKind::SaddleNode
+                        });
+                        if folds && !has_fold {
+                            warnings.push(format!(
                             "the branch turns back in {parameter} between points {index} and {} \
                              ({parameter} ≈ {:.12}) without a multiplier through +1: a nonsmooth \
                              fold or a jump between branches",
                             index + 1,
                             next.u[2]
                         ));
+                        }
+                        points.push(point_of(&next, index + 1, h));
+                        node = next;
+                        if iterations <= 3 {
+                            h = (h * 1.5).min(settings.step_max);
+                        }
+                        None
                     }
-                    points.push(point_of(&next, index + 1, h));
-                    node = next;
-                    if iterations <= 3 {
-                        h = (h * 1.5).min(settings.step_max);
-                    }
-                    None
                 }
-            }
-            Err(e) => Some(e.to_string()),
-        };
+                Err(e) => Some(e.to_string()),
+            };
         if let Some(reason) = refused {
             h *= 0.5;
             if h < settings.step_min {

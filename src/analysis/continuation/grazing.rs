@@ -34,6 +34,12 @@ const TAU_WEIGHT: f64 = 1e-2;
 /// the branch, and a step that short cannot jump to another branch.
 const CORNER_STEP: f64 = 1e-4;
 
+/// The largest distance of one plain return from a point on a held itinerary for it to be
+/// the simulator's periodic orbit. Measured: at most 1e-10 along the branch from 0.0201 to
+/// 0.0202; 6.8e-8 to 7e-6 (and 55 to 72 impacts for the itinerary's 54) on the virtual family
+/// the branch from 0.0195 followed past 0.020059255 before this check.
+const PLAIN_GAP: f64 = 1e-8;
+
 /// The fraction of the next flight the seat stays ignored after the feature's time.
 const HOLD_FRACTION: f64 = 0.3;
 
@@ -181,6 +187,41 @@ impl Tracker<'_> {
             residual: last_dp,
             detail: "Newton on the grazing orbit (F = 0, test = 0) did not converge".into(),
         })
+    }
+
+    /// The plain simulator's return from the section point of `n`: how far it lands from the
+    /// point, and its impacts. An admissible orbit on any itinerary is the simulator's own
+    /// (the held flight does or does not reach the seat as the itinerary says), so a gap
+    /// means the itinerary followed an orbit that is not one.
+    fn plain_return(&mut self, n: &Node) -> Result<(f64, u64), ContinuationError> {
+        self.evaluations += 1;
+        let x = Vector2::new(n.u[0], n.u[1]);
+        let m = self.setup.at(n.u[3]).eval(&x)?;
+        Ok(((m.point - x).amax(), m.impacts.iter().sum()))
+    }
+
+    /// Why the point `n` on a held itinerary is not a periodic orbit of the simulator, if it
+    /// is not (the plain branch's points are, by construction).
+    fn not_the_simulators(&mut self, n: &Node) -> Result<Option<String>, ContinuationError> {
+        if n.feature.kind == FeatureKind::Plain {
+            return Ok(None);
+        }
+        let (gap, impacts) = self.plain_return(n)?;
+        // The gap alone: next to a grazing the simulator may count the skimming flight as an impact
+        // of speed ~0, which does not move the orbit (measured: 55 for 54, 1e-10 away, 1.5e-12
+        // in q from the grazing).
+        Ok((gap > PLAIN_GAP).then(|| {
+            format!(
+                "the orbit on the held itinerary ({:?} at the flight after impact {}) is not \
+                 the simulator's at {} = {}: one plain return lands {gap:e} from it with \
+                 {impacts} impacts, the itinerary's {}",
+                n.feature.kind,
+                n.feature.before,
+                self.setup.param.name(),
+                n.u[3],
+                total(&n.value)
+            )
+        }))
     }
 
     /// Points of the branch on `f` at `±offset` in the parameter from `g` (corrected on the
@@ -355,6 +396,7 @@ pub fn continue_through_grazings(
     let beyond_end = |p: f64| (p - settings.to) * sense >= 0.0;
     let before_start = |p: f64| (p - settings.from) * sense < 0.0;
     let mut refeatured_at = usize::MAX;
+    let mut replained_at = usize::MAX;
     let mut held_at = usize::MAX;
     let stop = loop {
         if points.len() >= settings.max_points {
@@ -493,6 +535,50 @@ pub fn continue_through_grazings(
                                 ),
                             };
                         }
+                    }
+                } else if let Some(why) = tracker
+                    .not_the_simulators(&next)
+                    .unwrap_or_else(|e| Some(e.to_string()))
+                {
+                    // Another flight of the orbit reaches the seat where the held one is
+                    // skipped: the point before is the simulator's, so go on from it on the
+                    // plain map (once per point), where that impact is seen and then held.
+                    // Otherwise refused like a failed step: halved and taken again, the branch
+                    // stopped with this reason if no step is short enough.
+                    let plain = (replained_at != index).then(|| {
+                        replained_at = index;
+                        tracker.correct(
+                            &Feature::PLAIN,
+                            &Vector4::new(node.u[0], node.u[1], 0.0, node.u[3]),
+                            &Vector4::new(0.0, 0.0, 0.0, node.tangent[3]),
+                        )
+                    });
+                    match plain {
+                        Some(Ok(n)) => {
+                            let along = Vector4::new(
+                                node.tangent[0],
+                                node.tangent[1],
+                                0.0,
+                                node.tangent[3],
+                            );
+                            node = Node {
+                                tangent: tangent(&n.value, &along),
+                                ..n
+                            };
+                            if let (Some(f), Some(t), Some(g)) =
+                                (features.last_mut(), taus.last_mut(), tests.last_mut())
+                            {
+                                (*f, *t, *g) = (node.feature, 0.0, node.value.test);
+                            }
+                            warnings.push(format!(
+                                "after point {index} ({parameter} = {:.12}) {why}: the branch \
+                                 goes on on the plain map from point {index}",
+                                node.u[3]
+                            ));
+                            continue;
+                        }
+                        Some(Err(e)) => Some(format!("{why} (and the plain map fails: {e})")),
+                        None => Some(why),
                     }
                 } else {
                     if cosine < settings.min_turn_cosine {
@@ -750,8 +836,9 @@ fn locate_smooth(
 }
 
 /// A branch from a start that may lie in complete chatter: the plain branch (exact there: the
-/// stick side forgets its start) up to the border, then from its first point past the border
-/// across the grazings. The plain part is `None` when the start is already past the border.
+/// stick side forgets its start) across the border, handed over at the first change in the
+/// impacts per return past it, then across the grazings on fixed itineraries from its last
+/// point, each located. The plain part is `None` when the start is already past the border.
 pub fn continue_from(
     setup: &MapSetup,
     start: &super::shooting::FixedPoint,
@@ -760,7 +847,13 @@ pub fn continue_from(
     if start.map.complete_chatters == 0 {
         return Ok((None, continue_through_grazings(setup, start.x, settings)?));
     }
-    let mut plain = super::branch::continue_branch(setup, start, settings, None)?;
+    let mut plain = super::branch::continue_branch_with(
+        setup,
+        start,
+        settings,
+        None,
+        super::branch::AtGrazing::HandOver,
+    )?;
     let border = plain
         .special
         .iter()
@@ -771,31 +864,22 @@ pub fn continue_from(
                 plain.stop
             ))
         })?;
-    // Where the plain branch was lost past the border (at a grazing it could not step
-    // across), or else its first point past the border: just past the border the grazings
-    // accumulate (the chatter's last flights skim the seat by 1e-15), and the plain branch
-    // already steps across them there.
-    let lost = matches!(plain.stop, Stop::Failed { .. });
-    let mut past_border = plain
+    let past = plain
         .points
-        .iter()
-        .filter(|p| p.index > border.point.index && !p.complete_chatter);
-    let past = if lost {
-        past_border.next_back()
-    } else {
-        past_border.next()
-    };
-    let past = past.ok_or_else(|| {
-        ContinuationError::Invalid(format!(
-            "no point of the plain branch past the border at {} ({:?})",
-            border.value, plain.stop
-        ))
-    })?;
+        .last()
+        .filter(|p| p.index > border.point.index && !p.complete_chatter)
+        .ok_or_else(|| {
+            ContinuationError::Invalid(format!(
+                "no point of the plain branch past the border at {} ({:?})",
+                border.value, plain.stop
+            ))
+        })?;
     let rest = continue_through_grazings(
         &setup.at(past.value),
         Vector2::new(past.lift, past.velocity),
         settings,
     )?;
+    // Lost past the border before any change in the impacts: taken over all the same.
     if let Stop::Failed { reason } = &plain.stop {
         plain.stop = Stop::HandedOver {
             reason: reason.clone(),
