@@ -300,3 +300,35 @@ fn a_branch_that_cannot_go_on_says_why_and_keeps_its_last_point() {
         "the last point kept is a fixed point: {residual:e}"
     );
 }
+
+#[test]
+fn a_plain_branch_that_jumps_across_a_grazing_says_so_and_keeps_its_last_point() {
+    // From complete chatter with the default steps: past the border the step lands across the
+    // grazing 55 → 54 impacts (measured: q ∈ [0.0200590252, 0.0200592379]), which bisection
+    // cannot locate (the map has a square-root singularity there).
+    let (s, b) = branch(0.0195, 0.0202);
+    let Stop::Failed { reason } = &b.stop else {
+        panic!("expected a failure, got {:?}", b.stop);
+    };
+    assert!(reason.contains("jumped across a grazing"), "{reason}");
+    assert!(reason.contains("--through-grazings"), "{reason}");
+    // The grazing that stopped it is reported unlocated, after the located border.
+    let kinds: Vec<_> = b.special.iter().map(|p| (p.kind, p.located)).collect();
+    assert!(kinds.contains(&(SpecialKind::Border, true)), "{kinds:?}");
+    assert_eq!(
+        kinds.last(),
+        Some(&(SpecialKind::Grazing, false)),
+        "{kinds:?}"
+    );
+    // No point across it: the last point is a fixed point with the impacts before the grazing.
+    let last = b.points.last().unwrap();
+    let value = s
+        .at(last.value)
+        .eval(&Vector2::new(last.lift, last.velocity))
+        .unwrap();
+    let residual = (value.point - Vector2::new(last.lift, last.velocity)).amax();
+    assert!(residual < 1e-10, "{residual:e}");
+    let g = b.special.last().unwrap();
+    assert_eq!(last.impacts, g.point.impacts);
+    assert!(last.value <= g.bracket[0].min(g.bracket[1]));
+}
