@@ -11,10 +11,13 @@ run() {
   "$valve" continue --doublings 0 "$@" | python3 -c "
 import json, sys
 d = json.load(sys.stdin)
-b = d['branches'][0]
+bs = d['branches']
 t = d['wall_time_s']
-print(f\"$name: {b['points']} points, {b['evaluations']} map evaluations, {t:.2f} s, \"
-      f\"{b['points'] / t:.0f} points/s, {1e3 * t / b['evaluations']:.2f} ms/evaluation, stop {b['stop']['status']}\")
+points = sum(b['points'] for b in bs)
+evaluations = sum(b['evaluations'] for b in bs)
+print(f\"$name: {points} points, {evaluations} map evaluations, {t:.2f} s, \"
+      f\"{points / t:.0f} points/s, {1e3 * t / evaluations:.2f} ms/evaluation, \"
+      f\"grazings {sum(b['grazings'] for b in bs)}, stop {bs[-1]['stop']['status']}\")
 "
 }
 # Complete chatter below the border (superstable orbits, about 90 impacts at the end).
@@ -23,3 +26,7 @@ run "complete chatter, q 0.014 -> 0.020" --from 0.014 --to 0.020 --step 1e-4 --s
 run "incomplete chatter, q 0.0201 -> 0.020103" --from 0.0201 --to 0.020103 --step 3e-8 --step-max 3e-8
 # Across grazings on fixed itineraries (42 -> 38 impacts per period, four nonsmooth folds).
 run "across grazings, q 0.0201 -> 0.0202" --from 0.0201 --to 0.0202 --through-grazings --step 3e-8 --step-max 3e-7 --step-min 1e-13 --max-points 20000
+# From complete chatter with the default steps: the plain branch to the border, handed over at the
+# first change in the impacts, four located grazings, then stopped where a second flight reaches
+# the seat while one is held (named; status failed).
+run "from complete chatter across grazings, q 0.0195 -> 0.0202, default steps" --from 0.0195 --to 0.0202 --through-grazings || true

@@ -111,6 +111,23 @@ fn a_lost_branch_is_named_and_exits_with_status_1() {
 }
 
 #[test]
+fn a_plain_branch_that_jumps_across_a_grazing_exits_with_status_1_and_says_so() {
+    let out = valve(&[
+        "continue",
+        "--from",
+        "0.0195",
+        "--to",
+        "0.0202",
+        "--doublings",
+        "0",
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{out:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("jumped across a grazing"), "{err}");
+    assert!(err.contains("rerun with --through-grazings"), "{err}");
+}
+
+#[test]
 fn bad_input_is_refused_with_status_2() {
     for args in [
         vec!["continue", "--from", "0.0201", "--to", "0.0201"],
