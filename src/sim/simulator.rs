@@ -47,7 +47,12 @@ pub struct Section {
 impl Section {
     /// Positive before the crossing, zero or negative after it.
     fn distance<const N: usize>(&self, y: &State<N>) -> f64 {
-        let d = y[self.component] - self.value;
+        self.distance_of(y[self.component])
+    }
+
+    /// [`Section::distance`] from the sectioned component's value alone.
+    fn distance_of(&self, component: f64) -> f64 {
+        let d = component - self.value;
         match self.direction {
             Crossing::Falling => d,
             Crossing::Rising => -d,
@@ -670,12 +675,14 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             return;
         }
         self.ensure_dense();
-        let end = self.integrator.dense(upto);
-        if section.distance(&end) > 0.0 {
+        let integ = &self.integrator;
+        // The sectioned component alone (the dense output is per component, so its value is the
+        // same as in the full state's).
+        let distance = |t: f64| section.distance_of(integ.dense_component(section.component, t));
+        if distance(upto) > 0.0 {
             return;
         }
-        let integ = &self.integrator;
-        if let Some(found) = crossing(|t| section.distance(&integ.dense(t)), self.time, upto) {
+        if let Some(found) = crossing(distance, self.time, upto) {
             observer.on_section(found.after, &integ.dense(found.after), self.mode);
         }
     }
@@ -700,7 +707,8 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         }
         distance_series[0] -= sign * section.value;
         let t0 = integ.t_prev();
-        let distance = |t: f64| section.distance(&integ.dense(t));
+        // Refined on the sectioned component alone, the same value as in the full dense output.
+        let distance = |t: f64| section.distance_of(integ.dense_component(section.component, t));
         let mut last = self.time;
         let range = (self.time - t0, upto - t0);
         // A piece reported at the very start (the distance not positive there) is no crossing;
