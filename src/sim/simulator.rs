@@ -557,13 +557,23 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         let integ = &self.integrator;
         let c = integ.polynomial()?;
         let n = c.len().min(MAX_TERMS);
-        // The lift's and the velocity's polynomials, contiguous, for the isolation and the
-        // refinement (evaluated by even and odd parts: the refinement's evaluations follow
-        // one another, so their latency is its cost; the impact state is set on the seat).
+        // The lift's polynomial, contiguous, for the isolation; then, only where the step holds
+        // an impact, the velocity's and the curvature's for the refinement (evaluated by even
+        // and odd parts: the refinement's evaluations follow one another, so their latency is
+        // its cost; the impact state is set on the seat).
         let mut lift = [0.0; MAX_TERMS];
-        let mut velocity = [0.0; MAX_TERMS];
-        for ((l, v), ck) in lift.iter_mut().zip(velocity.iter_mut()).zip(c) {
+        for (l, ck) in lift.iter_mut().zip(c) {
             *l = ck[LIFT];
+        }
+        let lift = &lift[..n];
+        let (t0, t1) = (integ.t_prev(), integ.t());
+        let (lo, hi) = poly::first_fall(lift, 0.0, t1 - t0)?;
+        if hi == lo {
+            // Moving into the seat from the start: the impact is now.
+            return Some(t0 + lo);
+        }
+        let mut velocity = [0.0; MAX_TERMS];
+        for (v, ck) in velocity.iter_mut().zip(c) {
             *v = ck[VELOCITY];
         }
         // The lift's curvature, for Halley's iteration: the velocity's derivative.
@@ -571,14 +581,8 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         for (k, a) in curvature.iter_mut().enumerate().take(n - 1) {
             *a = (k + 1) as f64 * velocity[k + 1];
         }
-        let (lift, velocity) = (&lift[..n], &velocity[..n]);
+        let velocity = &velocity[..n];
         let curvature = &curvature[..n - 1];
-        let (t0, t1) = (integ.t_prev(), integ.t());
-        let (lo, hi) = poly::first_fall(lift, 0.0, t1 - t0)?;
-        if hi == lo {
-            // Moving into the seat from the start: the impact is now.
-            return Some(t0 + lo);
-        }
         let y1 = *integ.y();
         // A step from the seat starts at a root, divided out by the isolation: the lift counts
         // as positive there (it is just after).
