@@ -92,14 +92,12 @@ pub fn falls(c: &[f64], a: f64, b: f64, mut visit: impl FnMut(f64, f64) -> bool)
     // |d''(x) − 2·d2| ≤ Σ_{k≥3} k·(k−1)·|d_k|; and d(1).
     let (mut tail, mut slope_tail, mut curvature_tail) = (0.0, 0.0, 0.0);
     let mut end = d[0];
-    let mut k = 1.0;
-    for &v in &d[1..] {
+    for (&v, &(k, k2)) in d[1..].iter().zip(&DERIVATIVE_FACTORS[1..]) {
         let m = v.abs();
         tail += m;
         slope_tail += k * m;
-        curvature_tail += k * (k - 1.0) * m;
+        curvature_tail += k2 * m;
         end += v;
-        k += 1.0;
     }
     // Less the low terms the bounds leave out (within rounding of the larger sums, which the
     // margins below cover where it matters: when a tail is close to the term it is tested
@@ -142,6 +140,19 @@ pub fn falls(c: &[f64], a: f64, b: f64, mut visit: impl FnMut(f64, f64) -> bool)
 /// The relative margin by which a cheap bound must hold: far above the rounding of a sum of
 /// [`MAX_TERMS`] terms.
 const EXCLUSION_MARGIN: f64 = 1e-12;
+
+/// `(k, k·(k − 1))` for `k < MAX_TERMS`, the factors of `|d_k|` in the bounds on the first two
+/// derivatives (exact integers, so the sums are those of the products written out).
+const DERIVATIVE_FACTORS: [(f64, f64); MAX_TERMS] = {
+    let mut f = [(0.0, 0.0); MAX_TERMS];
+    let mut k = 0;
+    while k < MAX_TERMS {
+        let x = k as f64;
+        f[k] = (x, x * (x - 1.0));
+        k += 1;
+    }
+    f
+};
 
 /// `1 / C(n, k)` for `n, k < MAX_TERMS`, so the Bernstein transform multiplies instead of
 /// divides. (Pascal's triangle: every entry is an exact integer far below 2⁵³.)
