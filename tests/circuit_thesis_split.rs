@@ -2,54 +2,28 @@
 //! fixed-step master couples the FMUs, converges to the single volume + valve FMU (which handles
 //! the coupling inside its solver) as the communication step shrinks; the order is measured.
 
-use relief_valve::components::circuit_ends::PressureValve;
+use relief_valve::components::circuit_ends;
 use relief_valve::components::relief_valve_si::ValveSiFmu;
 use relief_valve::components::si_variables::SiVar;
 use relief_valve::fmi::model_interface::{FmiModel, Kind};
-use relief_valve::hydraulics::circuit::VolumeCircuit;
-use relief_valve::hydraulics::volume::{PumpedVolume, VolumeParams};
-use relief_valve::hydraulics::{Scales, VolumeValve};
 
 /// Within the first flight (t_ref ≈ 2.2 ms). Later, after impacts, the pressure at a fixed time
 /// depends on where events fall and the error is not monotone in h (measured at 20 ms: relative
 /// errors 3.2e-3, 1.5e-3, 1.9e-3, 1.3e-3 for h = 40, 20, 10, 5 µs).
 const T_END: f64 = 0.004;
 
-fn pump_flow() -> f64 {
-    0.01 * Scales::of(&VolumeValve::EXAMPLE.valve).q_ref
-}
-
 /// The single FMU's pressure at T_END (one step: its result does not depend on the step).
 fn monolithic() -> f64 {
     let mut fmu = ValveSiFmu::new(Kind::CoSimulation);
-    fmu.set_real(SiVar::PumpFlow, pump_flow()).unwrap();
+    fmu.set_real(SiVar::PumpFlow, circuit_ends::thesis_pump_flow())
+        .unwrap();
     fmu.initialize(0.0).unwrap();
     fmu.do_step(0.0, T_END, false).unwrap();
     fmu.get_real(SiVar::Pressure).unwrap()
 }
 
 fn split(h: f64) -> f64 {
-    let vv = VolumeValve::EXAMPLE;
-    let volume = PumpedVolume::new(
-        VolumeParams {
-            volume: vv.volume,
-            bulk_modulus: vv.bulk_modulus,
-        },
-        vv.valve.set_pressure,
-        pump_flow(),
-    )
-    .unwrap();
-    let valve = PressureValve::new(
-        &vv.valve,
-        0.0,
-        0.0,
-        [
-            (SiVar::InletPressure, vv.valve.set_pressure),
-            (SiVar::BackPressure, 0.0),
-        ],
-    )
-    .unwrap();
-    let mut c = VolumeCircuit::new(volume, valve, h).unwrap();
+    let mut c = circuit_ends::thesis_split(h).unwrap();
     c.run_until(T_END, |_| ()).unwrap();
     assert!((c.time() - T_END).abs() < 1e-9);
     c.outputs().0

@@ -129,6 +129,26 @@ pub enum Stop {
     },
 }
 
+impl Stop {
+    /// The branch is lost after point `index` at `value`: every step down to the smallest
+    /// allowed was refused, the last for `reason`.
+    pub(super) fn step_underflow(
+        index: usize,
+        parameter: &str,
+        value: f64,
+        reason: &str,
+        settings: &Settings,
+    ) -> Stop {
+        Stop::Failed {
+            reason: format!(
+                "lost the branch after point {index} ({parameter} = {value}): {reason}; the step \
+                 fell below {:e}",
+                settings.step_min
+            ),
+        }
+    }
+}
+
 /// Step control, the interval, and the tolerances of a continuation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Settings {
@@ -819,15 +839,13 @@ pub fn continue_branch_with(
         if let Some(reason) = refused {
             h *= 0.5;
             if h < settings.step_min {
-                break Stop::Failed {
-                    reason: format!(
-                        "lost the branch after point {} ({parameter} = {}): {reason}; the step \
-                         fell below {:e}",
-                        points.len() - 1,
-                        node.u[2],
-                        settings.step_min
-                    ),
-                };
+                break Stop::step_underflow(
+                    points.len() - 1,
+                    parameter,
+                    node.u[2],
+                    &reason,
+                    settings,
+                );
             }
             continue;
         }

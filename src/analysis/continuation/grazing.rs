@@ -648,15 +648,13 @@ pub fn continue_through_grazings(
                 }
             }
             if h < settings.step_min {
-                break Stop::Failed {
-                    reason: format!(
-                        "lost the branch after point {} ({parameter} = {}): {reason}; the step \
-                         fell below {:e}",
-                        points.len() - 1,
-                        node.u[3],
-                        settings.step_min
-                    ),
-                };
+                break Stop::step_underflow(
+                    points.len() - 1,
+                    parameter,
+                    node.u[3],
+                    &reason,
+                    settings,
+                );
             }
             continue;
         }
