@@ -102,16 +102,23 @@ def heyoka_engine(rtol):
 
     def run(t_end):
         out = Run()
+        # Where this run's time goes, clocked inside it: heyoka's calls and the Python impacts.
+        out.in_heyoka = out.in_python = 0.0
+        clock = time.perf_counter
         ta.time = 0.0
         ta.state[:] = [0.0, 0.0, DELTA]
         while True:
+            start = clock()
             outcome = ta.propagate_until(t_end)[0]
+            out.in_heyoka += clock() - start
             if outcome == time_limit:
                 return out
             if outcome in (hy.taylor_outcome.err_nf_state, hy.taylor_outcome.step_limit):
                 raise RuntimeError(f"heyoka stopped with {outcome}")
             # Any other outcome is the terminal event: an impact.
+            start = clock()
             nxt = out.at_impact(ta.time, ta.state, t_end)
+            out.in_python += clock() - start
             if nxt is None:
                 return out
             ta.time = nxt[0]
@@ -158,33 +165,30 @@ def scipy_engine(rtol):
 
 
 def overheads(rtol, calls, repeat):
-    """What the heyoka row spends outside heyoka's integration: `calls` empty round trips to
-    propagate_until, and `calls` impact resolutions in Python (both best of `repeat`)."""
+    """The binding's own cost in the heyoka row: `calls` empty round trips to propagate_until
+    (best of `repeat`)."""
     import heyoka as hy
 
     x, v, p = hy.make_vars("x", "v", "p")
     eqs = [(x, v), (v, -KAPPA * v - (x + DELTA) + p), (p, BETA * (Q - x * hy.sqrt(p)))]
     ta = hy.taylor_adaptive(eqs, [0.0, 0.0, DELTA], tol=rtol)
-    y = np.array([0.0, -0.01, 9.9])
 
     def empty_calls(_):
         for _ in range(calls):
             ta.propagate_until(ta.time)
 
-    def resolutions(_):
-        out = Run()
-        for _ in range(calls):
-            out.at_impact(1.0, y, 2.0)
-
-    return best_of(empty_calls, 0, repeat)[0], best_of(resolutions, 0, repeat)[0]
+    return best_of(empty_calls, 0, repeat)[0]
 
 
 def best_of(run, t_end, repeat):
+    """The best wall time of `repeat` runs, and that run's result."""
     best, result = math.inf, None
     for _ in range(repeat):
         start = time.perf_counter()
-        result = run(t_end)
-        best = min(best, time.perf_counter() - start)
+        out = run(t_end)
+        elapsed = time.perf_counter() - start
+        if elapsed < best:
+            best, result = elapsed, out
     return best, result
 
 
@@ -221,6 +225,8 @@ def main():
     ]:
         wall, out = best_of(engine, args.t_end, repeat)
         rows.append((name, wall, out.impacts, out.bypasses, out.releases))
+        if name.startswith("heyoka"):
+            split = (out.in_heyoka, out.in_python)
 
     load = os.getloadavg()[0]
     print(
@@ -241,13 +247,12 @@ def main():
     print("* largest release-time difference from native DOP853 at rtol 1e-12")
     heyoka_row = next(r for r in rows if r[0].startswith("heyoka"))
     calls = heyoka_row[2] + heyoka_row[3] + 1
-    empty, python = overheads(args.rtol, calls, 5)
+    empty = overheads(args.rtol, calls, 5)
     print(
-        f"heyoka row: {calls} propagate_until calls; {calls} empty calls take {empty:.3e} s and "
-        f"{calls} impact resolutions in Python {python:.3e} s, so heyoka itself spends about "
-        f"{heyoka_row[1] - empty - python:.3e} s"
+        f"heyoka row, clocked inside its best run: {calls} propagate_until calls take "
+        f"{split[0]:.3e} s (of which {calls} empty calls take {empty:.3e} s, best of 5) and the "
+        f"impacts in Python {split[1]:.3e} s"
     )
-
 
 if __name__ == "__main__":
     main()
