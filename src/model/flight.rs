@@ -74,12 +74,14 @@ pub fn flight_series(p: &ValveParams, c: &mut [State<3>]) {
     lift_root[0] = [y_k[0], root_0];
     let inverse_twice_root = 0.5 / root_0;
     c[1] = field_term(p, &y_k, y_k[0] * root_0, 0);
-    for k in 1..n - 1 {
-        y_k = c[k];
+    // Coefficient k + 1 from y_k = c[k], carried over from the last order.
+    y_k = c[1];
+    for (k, next) in (1..).zip(&mut c[2..n]) {
         let (root_k, flow_k) =
             series::sqrt_and_product(&lift_root[..k], y_k[0], y_k[2], inverse_twice_root);
         lift_root[k] = [y_k[0], root_k];
-        c[k + 1] = field_term(p, &y_k, flow_k, k) * series::reciprocal(k);
+        *next = field_term(p, &y_k, flow_k, k) * series::reciprocal(k);
+        y_k = *next;
     }
 }
 
