@@ -19,18 +19,20 @@ pub fn valve_flow(y: &State<3>) -> f64 {
 
 // Each right-hand side below is written once, as its Taylor coefficient of order `k` along a
 // solution whose state has coefficient `y_k` there (the constants count at order 0 only): at
-// `k = 0` it is the field itself, and `flight_series` expands it order by order.
+// `k = 0` it is the field itself, and `flight_series` expands it order by order. The constants
+// are subtracted (`x − 0` is `x`, `x + 0` is not for `x = −0`), so the compiler drops them from
+// the orders above 0; the field's value is the same.
 
 /// Coefficient `k` of the acceleration `a = −κ·y2 − (y1 + δ) + y3`.
 #[inline]
 pub fn acceleration_term(p: &ValveParams, y_k: &State<3>, k: usize) -> f64 {
-    -p.kappa * y_k[1] - (y_k[0] + series::constant(p.delta, k)) + y_k[2]
+    -p.kappa * y_k[1] - (y_k[0] - series::constant(-p.delta, k)) + y_k[2]
 }
 
 /// Coefficient `k` of the pressure rate `β·(q − flow)`, given coefficient `k` of the flow.
 #[inline]
 pub fn pressure_rate_term(p: &ValveParams, flow_k: f64, k: usize) -> f64 {
-    p.beta * (series::constant(p.q, k) - flow_k)
+    -p.beta * (flow_k - series::constant(p.q, k))
 }
 
 /// Coefficient `k` of the flight field `(y2, a, β·(q − flow))`.
