@@ -69,19 +69,21 @@ pub fn flight_series(p: &ValveParams, c: &mut [State<3>]) {
     if n < 2 {
         return;
     }
-    // The lift's and the root's coefficients, interleaved for the recurrences' one pass.
-    let mut lift_root = [[0.0; 2]; MAX_TERMS];
+    // The lift's and the root's coefficients, contiguous for the recurrences' sums.
+    let mut lift = [0.0; MAX_TERMS];
+    let mut root = [0.0; MAX_TERMS];
     let mut y_k = c[0];
-    let root_0 = y_k[2].sqrt();
-    lift_root[0] = [y_k[0], root_0];
-    let inverse_twice_root = 0.5 / root_0;
-    c[1] = field_term(p, &y_k, y_k[0] * root_0, 0);
+    lift[0] = y_k[0];
+    root[0] = y_k[2].sqrt();
+    let inverse_twice_root = 0.5 / root[0];
+    c[1] = field_term(p, &y_k, lift[0] * root[0], 0);
     // Coefficient k + 1 from y_k = c[k], carried over from the last order.
     y_k = c[1];
     for (k, next) in (1..).zip(&mut c[2..n]) {
+        lift[k] = y_k[0];
         let (root_k, flow_k) =
-            series::sqrt_and_product(&lift_root[..k], y_k[0], y_k[2], inverse_twice_root);
-        lift_root[k] = [y_k[0], root_k];
+            series::sqrt_and_product(&root, &lift, y_k[2], k, inverse_twice_root);
+        root[k] = root_k;
         *next = field_term(p, &y_k, flow_k, k) * series::reciprocal(k);
         y_k = *next;
     }

@@ -31,28 +31,46 @@ pub fn sqrt(s: &[f64], x: &[f64], k: usize) -> f64 {
 }
 
 /// Coefficient `k ≥ 1` of `s = √x` ([`sqrt`], given `x[k]` and `1 / (2·s[0])`) and of the
-/// product `a·s` ([`product`], given `a[k]`), from `lower[j] = [a[j], s[j]]` for `j < k`.
-/// Interleaved, both sums are one pass of pairs times `s[k−j]` (the square's full symmetric
-/// sum: no middle term to add apart, no second loop for the product's other half).
+/// product `a·s` ([`product`], given `a[0..=k]`), in one pass over the lower coefficients.
+/// The square's sum is symmetric (`s[j]·s[k−j]` twice), so only its first half is summed.
+///
+/// Both sums run from the oldest terms to the newest: `s[k−1]`, the last order's, enters at
+/// `j = 1`, last, so their chains of additions wait for it only at their ends (each order
+/// waits for the last; this is the recurrences' latency, not their instruction count).
 #[inline]
 pub fn sqrt_and_product(
-    lower: &[[f64; 2]],
-    a_k: f64,
+    s: &[f64],
+    a: &[f64],
     x_k: f64,
+    k: usize,
     inverse_twice_s0: f64,
 ) -> (f64, f64) {
-    let ([a0, s0], inner) = match lower {
-        [first, inner @ ..] => (*first, inner),
-        [] => return (f64::NAN, f64::NAN),
-    };
-    // j = 1..k: a[j]·s[k−j] and s[j]·s[k−j]; s[k − j] runs from k − 1 down.
-    let (mut times, mut square) = (0.0, 0.0);
-    for (&[aj, sj], &[_, s_kj]) in inner.iter().zip(inner.iter().rev()) {
+    let (s, a) = (&s[..k], &a[..=k]);
+    let half = (k - 1) / 2;
+    // j = k − 1 down to half + 1: the product alone; s[k − j] runs from 1 up.
+    let mut times = 0.0;
+    for (&aj, &s_kj) in a[half + 1..k].iter().rev().zip(&s[1..k - half]) {
         times += aj * s_kj;
-        square += sj * s_kj;
+    }
+    // The middle term of an even order counts once.
+    let mut square = if k.is_multiple_of(2) {
+        s[k / 2] * s[k / 2]
+    } else {
+        0.0
+    };
+    // j = half down to 1: both sums (the square's terms doubled, exactly); s[k − j] runs up to
+    // s[k − 1].
+    for ((&sj, &aj), &s_kj) in s[1..=half]
+        .iter()
+        .rev()
+        .zip(a[1..=half].iter().rev())
+        .zip(&s[k - half..])
+    {
+        times += aj * s_kj;
+        square += (sj + sj) * s_kj;
     }
     let s_k = (x_k - square) * inverse_twice_s0;
-    (s_k, a0 * s_k + times + a_k * s0)
+    (s_k, (times + a[k] * s[0]) + a[0] * s_k)
 }
 
 /// Coefficient `k` of a constant: the constant at order 0, zero above. A field written with it
@@ -162,25 +180,22 @@ mod tests {
         assert_eq!(integrate(6.0, 2), 2.0);
     }
 
-    /// The interleaved pass against the separate recurrences, order by order.
+    /// The joint pass against the separate recurrences, order by order.
     #[test]
     fn sqrt_and_product_matches_sqrt_and_product_apart() {
         let x = [4.0, 1.0, -0.5, 0.25, 0.1, -0.3, 0.05, 0.0];
         let a = [0.3, -1.0, 0.2, 0.7, -0.05, 0.01, 0.4, -0.2];
         let mut s = [0.0; 8];
         s[0] = sqrt(&s, &x, 0);
-        let mut lower = [[a[0], s[0]]; 8];
         for k in 1..8 {
+            let (s_k, times) = sqrt_and_product(&s, &a, x[k], k, 0.5 / s[0]);
             s[k] = sqrt(&s, &x, k);
-            let (s_k, times) = sqrt_and_product(&lower[..k], a[k], x[k], 0.5 / s[0]);
             assert!((s_k - s[k]).abs() <= 1e-15, "k = {k}: {s_k} vs {}", s[k]);
             let expected = product(&a, &s, k);
             assert!(
                 (times - expected).abs() <= 1e-15,
                 "k = {k}: {times} vs {expected}"
             );
-            lower[k] = [a[k], s_k];
         }
-        assert!(sqrt_and_product(&[], 1.0, 1.0, 1.0).0.is_nan());
     }
 }
