@@ -19,20 +19,18 @@ pub fn valve_flow(y: &State<3>) -> f64 {
 
 // Each right-hand side below is written once, as its Taylor coefficient of order `k` along a
 // solution whose state has coefficient `y_k` there (the constants count at order 0 only): at
-// `k = 0` it is the field itself, and `flight_series` expands it order by order. The constants
-// are subtracted (`x − 0` is `x`, `x + 0` is not for `x = −0`), so the compiler drops them from
-// the orders above 0; the field's value is the same.
+// `k = 0` it is the field itself, and `flight_series` expands it order by order.
 
 /// Coefficient `k` of the acceleration `a = −κ·y2 − (y1 + δ) + y3`.
 #[inline]
 pub fn acceleration_term(p: &ValveParams, y_k: &State<3>, k: usize) -> f64 {
-    -p.kappa * y_k[1] - (y_k[0] - series::constant(-p.delta, k)) + y_k[2]
+    -p.kappa * y_k[1] - (y_k[0] + series::constant(p.delta, k)) + y_k[2]
 }
 
 /// Coefficient `k` of the pressure rate `β·(q − flow)`, given coefficient `k` of the flow.
 #[inline]
 pub fn pressure_rate_term(p: &ValveParams, flow_k: f64, k: usize) -> f64 {
-    -p.beta * (flow_k - series::constant(p.q, k))
+    p.beta * (series::constant(p.q, k) - flow_k)
 }
 
 /// Coefficient `k` of the flight field `(y2, a, β·(q − flow))`.
@@ -77,15 +75,13 @@ pub fn flight_series(p: &ValveParams, c: &mut [State<3>]) {
     root[0] = y_k[2].sqrt();
     let inverse_twice_root = 0.5 / root[0];
     c[1] = field_term(p, &y_k, lift[0] * root[0], 0);
-    // Coefficient k + 1 from y_k = c[k], carried over from the last order.
-    y_k = c[1];
-    for (k, next) in (1..).zip(&mut c[2..n]) {
+    for k in 1..n - 1 {
+        y_k = c[k];
         lift[k] = y_k[0];
         let (root_k, flow_k) =
             series::sqrt_and_product(&root, &lift, y_k[2], k, inverse_twice_root);
         root[k] = root_k;
-        *next = field_term(p, &y_k, flow_k, k) * series::reciprocal(k);
-        y_k = *next;
+        c[k + 1] = field_term(p, &y_k, flow_k, k) * series::reciprocal(k);
     }
 }
 
