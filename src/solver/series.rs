@@ -26,12 +26,17 @@ pub fn sqrt(s: &[f64], x: &[f64], k: usize) -> f64 {
     if k == 0 {
         return x[0].sqrt();
     }
-    sqrt_and_product(s, s, x[k], k, 0.5 / s[0]).0
+    let square: f64 = (1..k).map(|j| s[j] * s[k - j]).sum();
+    (x[k] - square) * 0.5 / s[0]
 }
 
 /// Coefficient `k ≥ 1` of `s = √x` ([`sqrt`], given `x[k]` and `1 / (2·s[0])`) and of the
 /// product `a·s` ([`product`], given `a[0..=k]`), in one pass over the lower coefficients.
 /// The square's sum is symmetric (`s[j]·s[k−j]` twice), so only its first half is summed.
+///
+/// Both sums run from the oldest terms to the newest: `s[k−1]`, the last order's, enters at
+/// `j = 1`, last, so their chains of additions wait for it only at their ends (each order
+/// waits for the last; this is the recurrences' latency, not their instruction count).
 #[inline]
 pub fn sqrt_and_product(
     s: &[f64],
@@ -42,29 +47,30 @@ pub fn sqrt_and_product(
 ) -> (f64, f64) {
     let (s, a) = (&s[..k], &a[..=k]);
     let half = (k - 1) / 2;
-    let (mut square, mut times) = (0.0, 0.0);
-    // j = 1..=half: both sums; s[k − j] runs from k − 1 down.
-    for ((&sj, &aj), &s_kj) in s[1..=half]
-        .iter()
-        .zip(&a[1..=half])
-        .zip(s[k - half..].iter().rev())
-    {
-        square += sj * s_kj;
+    // j = k − 1 down to half + 1: the product alone; s[k − j] runs from 1 up.
+    let mut times = 0.0;
+    for (&aj, &s_kj) in a[half + 1..k].iter().rev().zip(&s[1..k - half]) {
         times += aj * s_kj;
     }
     // The middle term of an even order counts once.
-    let middle = if k.is_multiple_of(2) {
+    let mut square = if k.is_multiple_of(2) {
         s[k / 2] * s[k / 2]
     } else {
         0.0
     };
-    let square = 2.0 * square + middle;
-    // j = half + 1..k: the product alone; s[k − j] runs from k − half − 1 down to 1.
-    for (&aj, &s_kj) in a[half + 1..k].iter().zip(s[1..k - half].iter().rev()) {
+    // j = half down to 1: both sums (the square's terms doubled, exactly); s[k − j] runs up to
+    // s[k − 1].
+    for ((&sj, &aj), &s_kj) in s[1..=half]
+        .iter()
+        .rev()
+        .zip(a[1..=half].iter().rev())
+        .zip(&s[k - half..])
+    {
         times += aj * s_kj;
+        square += (sj + sj) * s_kj;
     }
     let s_k = (x_k - square) * inverse_twice_s0;
-    (s_k, a[0] * s_k + times + a[k] * s[0])
+    (s_k, (times + a[k] * s[0]) + a[0] * s_k)
 }
 
 /// Coefficient `k` of a constant: the constant at order 0, zero above. A field written with it
@@ -172,5 +178,24 @@ mod tests {
             );
         }
         assert_eq!(integrate(6.0, 2), 2.0);
+    }
+
+    /// The joint pass against the separate recurrences, order by order.
+    #[test]
+    fn sqrt_and_product_matches_sqrt_and_product_apart() {
+        let x = [4.0, 1.0, -0.5, 0.25, 0.1, -0.3, 0.05, 0.0];
+        let a = [0.3, -1.0, 0.2, 0.7, -0.05, 0.01, 0.4, -0.2];
+        let mut s = [0.0; 8];
+        s[0] = sqrt(&s, &x, 0);
+        for k in 1..8 {
+            let (s_k, times) = sqrt_and_product(&s, &a, x[k], k, 0.5 / s[0]);
+            s[k] = sqrt(&s, &x, k);
+            assert!((s_k - s[k]).abs() <= 1e-15, "k = {k}: {s_k} vs {}", s[k]);
+            let expected = product(&a, &s, k);
+            assert!(
+                (times - expected).abs() <= 1e-15,
+                "k = {k}: {times} vs {expected}"
+            );
+        }
     }
 }
