@@ -262,7 +262,8 @@ fn plot(branches: &[Branch]) -> CliResult<String> {
         name,
         "lift at section",
     );
-    let mut stability = Panel::new("Largest Floquet multiplier", name, "|μ|max");
+    // On a log axis: a grazing sends |μ| to 1e11 while the stability boundary is |μ| = 1 (0 here).
+    let mut stability = Panel::new("Largest Floquet multiplier", name, "log10 |μ|max");
     for branch in branches {
         let stable: Vec<(f64, f64)> = branch
             .points
@@ -288,7 +289,9 @@ fn plot(branches: &[Branch]) -> CliResult<String> {
                     .iter()
                     .map(|p| {
                         let m = p.multipliers[0];
-                        (p.value, (m[0] * m[0] + m[1] * m[1]).sqrt())
+                        // A complete-chatter orbit's multipliers are 0 to rounding.
+                        let magnitude = (m[0] * m[0] + m[1] * m[1]).sqrt().max(1e-16);
+                        (p.value, magnitude.log10())
                     })
                     .collect(),
             )
@@ -311,7 +314,9 @@ fn plot(branches: &[Branch]) -> CliResult<String> {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
             (a.min(x), b.max(x))
         });
-    stability = stability.with(Series::new(Style::Thin, vec![(lo, 1.0), (hi, 1.0)]));
+    // The stability boundary |μ| = 1.
+    stability =
+        stability.with(Series::new(Style::Thin, vec![(lo, 0.0), (hi, 0.0)]).labelled("|μ| = 1"));
     let crossed: Vec<(f64, f64)> = branches
         .iter()
         .flat_map(|b| b.special.iter())
