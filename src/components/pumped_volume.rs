@@ -8,6 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::units::SI_UNITS as UNITS;
+use super::units::{impedance_input, si, wave_input};
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::model_interface::{FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Variable, input, output, parameter, time};
@@ -31,20 +32,13 @@ pub enum Var {
     Pumped,
 }
 
-const fn with_unit(v: Variable<Var>, unit: &'static str) -> Variable<Var> {
-    Variable {
-        unit: Some(unit),
-        ..v
-    }
-}
-
 const V: VolumeParams = VolumeParams::DEFAULT;
 
-const VOLUME_ROW: Variable<Var> = with_unit(
+const VOLUME_ROW: Variable<Var> = si(
     parameter(Var::Volume, "volume", 1, V.volume, "volume V (> 0)"),
     "m3",
 );
-const BULK_ROW: Variable<Var> = with_unit(
+const BULK_ROW: Variable<Var> = si(
     parameter(
         Var::BulkModulus,
         "bulk_modulus",
@@ -54,7 +48,7 @@ const BULK_ROW: Variable<Var> = with_unit(
     ),
     "Pa",
 );
-const INITIAL_ROW: Variable<Var> = with_unit(
+const INITIAL_ROW: Variable<Var> = si(
     parameter(
         Var::InitialPressure,
         "initial_pressure",
@@ -64,7 +58,7 @@ const INITIAL_ROW: Variable<Var> = with_unit(
     ),
     "Pa",
 );
-const PUMP_ROW: Variable<Var> = with_unit(
+const PUMP_ROW: Variable<Var> = si(
     input(
         Var::PumpFlow,
         "pump_flow",
@@ -74,7 +68,7 @@ const PUMP_ROW: Variable<Var> = with_unit(
     ),
     "m3/s",
 );
-const STORED_ROW: Variable<Var> = with_unit(
+const STORED_ROW: Variable<Var> = si(
     output(
         Var::StoredVolume,
         "stored_volume",
@@ -84,7 +78,7 @@ const STORED_ROW: Variable<Var> = with_unit(
     ),
     "m3",
 );
-const PUMPED_ROW: Variable<Var> = with_unit(
+const PUMPED_ROW: Variable<Var> = si(
     output(
         Var::Pumped,
         "pumped",
@@ -102,7 +96,7 @@ pub const FLOW_VARIABLES: &[Variable<Var>] = &[
     BULK_ROW,
     INITIAL_ROW,
     PUMP_ROW,
-    with_unit(
+    si(
         input(
             Var::Outflow,
             "outflow",
@@ -112,7 +106,7 @@ pub const FLOW_VARIABLES: &[Variable<Var>] = &[
         ),
         "m3/s",
     ),
-    with_unit(
+    si(
         output(Var::Pressure, "p", 10, &[], "pressure of the volume"),
         "Pa",
     ),
@@ -127,21 +121,9 @@ pub const TLM_VARIABLES: &[Variable<Var>] = &[
     BULK_ROW,
     INITIAL_ROW,
     PUMP_ROW,
-    with_unit(
-        input(Var::C, "c", 6, 0.0, "wave variable of the line at this end"),
-        "Pa",
-    ),
-    with_unit(
-        input(
-            Var::Zc,
-            "zc",
-            7,
-            LineParams::DEFAULT.impedance(),
-            "characteristic impedance of the line (> 0)",
-        ),
-        "Pa.s/m3",
-    ),
-    with_unit(
+    wave_input(Var::C, 6, 0.0),
+    impedance_input(Var::Zc, 7),
+    si(
         output(
             Var::P,
             "p",
@@ -151,7 +133,7 @@ pub const TLM_VARIABLES: &[Variable<Var>] = &[
         ),
         "Pa",
     ),
-    with_unit(
+    si(
         output(
             Var::Q,
             "q",
@@ -161,7 +143,7 @@ pub const TLM_VARIABLES: &[Variable<Var>] = &[
         ),
         "m3/s",
     ),
-    with_unit(
+    si(
         output(
             Var::Pressure,
             "pressure",

@@ -14,7 +14,7 @@ use crate::hydraulics::scaling::{self, Scales};
 use crate::hydraulics::{PoppetValve, VolumeValve};
 use crate::solver::Tolerances;
 
-use super::units::MODE;
+use super::units::{MODE, si};
 
 /// Every quantity of an SI FMU.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -72,10 +72,6 @@ pub enum SiVar {
 const EX: PoppetValve = PoppetValve::EXAMPLE;
 const EXV: VolumeValve = VolumeValve::EXAMPLE;
 const T: Tolerances = Tolerances::DEFAULT;
-
-const fn si(v: Variable<SiVar>, unit: &'static str) -> Variable<SiVar> {
-    with_unit(v, unit, None)
-}
 
 const fn shown(v: Variable<SiVar>, unit: &'static str, display: &'static str) -> Variable<SiVar> {
     with_unit(v, unit, Some(display))

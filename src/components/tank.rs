@@ -6,10 +6,11 @@
 use serde::{Deserialize, Serialize};
 
 use super::units::SI_UNITS as UNITS;
+use super::units::{impedance_input, si, wave_input};
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::model_interface::{FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Variable, input, output, time};
-use crate::hydraulics::line::{LineParams, Port, TlmEnd, finite, positive};
+use crate::hydraulics::line::{Port, TlmEnd, finite, positive};
 use crate::hydraulics::tank::Tank;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -23,34 +24,15 @@ pub enum Var {
     Delivered,
 }
 
-const fn with_unit(v: Variable<Var>, unit: &'static str) -> Variable<Var> {
-    Variable {
-        unit: Some(unit),
-        ..v
-    }
-}
-
 pub const VARIABLES: &[Variable<Var>] = &[
     time(Var::Time, 0),
-    with_unit(
+    si(
         input(Var::TankPressure, "p_tank", 1, 5e5, "tank pressure (gauge)"),
         "Pa",
     ),
-    with_unit(
-        input(Var::C, "c", 2, 5e5, "wave variable of the line at this end"),
-        "Pa",
-    ),
-    with_unit(
-        input(
-            Var::Zc,
-            "zc",
-            3,
-            LineParams::DEFAULT.impedance(),
-            "characteristic impedance of the line (> 0)",
-        ),
-        "Pa.s/m3",
-    ),
-    with_unit(
+    wave_input(Var::C, 2, 5e5),
+    impedance_input(Var::Zc, 3),
+    si(
         output(
             Var::P,
             "p",
@@ -60,7 +42,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "Pa",
     ),
-    with_unit(
+    si(
         output(
             Var::Q,
             "q",
@@ -70,7 +52,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "m3/s",
     ),
-    with_unit(
+    si(
         output(
             Var::Delivered,
             "delivered",

@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::units::SI_UNITS as UNITS;
+use super::units::si;
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::model_interface::{FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Variable, input, output, parameter, time};
@@ -35,20 +36,13 @@ pub enum Var {
 
 const L: LineParams = LineParams::DEFAULT;
 
-const fn with_unit(v: Variable<Var>, unit: &'static str) -> Variable<Var> {
-    Variable {
-        unit: Some(unit),
-        ..v
-    }
-}
-
 pub const VARIABLES: &[Variable<Var>] = &[
     time(Var::Time, 0),
-    with_unit(
+    si(
         parameter(Var::Length, "length", 1, L.length, "pipe length L (> 0)"),
         "m",
     ),
-    with_unit(
+    si(
         parameter(
             Var::Diameter,
             "diameter",
@@ -58,7 +52,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "m",
     ),
-    with_unit(
+    si(
         parameter(
             Var::WaveSpeed,
             "wave_speed",
@@ -68,11 +62,11 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "m/s",
     ),
-    with_unit(
+    si(
         parameter(Var::Density, "density", 4, L.density, "fluid density (> 0)"),
         "kg/m3",
     ),
-    with_unit(
+    si(
         parameter(
             Var::InitialPressure,
             "initial_pressure",
@@ -82,7 +76,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "Pa",
     ),
-    with_unit(
+    si(
         parameter(
             Var::InitialFlow,
             "initial_flow",
@@ -106,7 +100,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
         0.0,
         "what the end at port 2 reports: 0 = means over the step, 1 = values at the end of the step",
     ),
-    with_unit(
+    si(
         input(
             Var::P1,
             "p1",
@@ -116,7 +110,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "Pa",
     ),
-    with_unit(
+    si(
         input(
             Var::Q1,
             "q1",
@@ -126,7 +120,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "m3/s",
     ),
-    with_unit(
+    si(
         input(
             Var::P2,
             "p2",
@@ -136,7 +130,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "Pa",
     ),
-    with_unit(
+    si(
         input(
             Var::Q2,
             "q2",
@@ -146,7 +140,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "m3/s",
     ),
-    with_unit(
+    si(
         output(
             Var::C1,
             "c1",
@@ -156,7 +150,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "Pa",
     ),
-    with_unit(
+    si(
         output(
             Var::C2,
             "c2",
@@ -166,7 +160,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "Pa",
     ),
-    with_unit(
+    si(
         output(
             Var::Zc,
             "zc",
@@ -176,8 +170,8 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "Pa.s/m3",
     ),
-    with_unit(output(Var::Delay, "delay", 14, &[], "delay T = L/a"), "s"),
-    with_unit(
+    si(output(Var::Delay, "delay", 14, &[], "delay T = L/a"), "s"),
+    si(
         output(
             Var::StoredVolume,
             "stored_volume",

@@ -2,6 +2,35 @@
 //! display units bar, mm, l/min, l) and the enumeration type of the valve's mode.
 
 use crate::fmi::description::{DisplayUnit, EnumerationType, Item, Unit};
+use crate::fmi::variables::{Variable, input, with_unit};
+use crate::hydraulics::line::LineParams;
+
+/// A variable in one of [`SI_UNITS`], without a display unit.
+pub const fn si<K: Copy>(v: Variable<K>, unit: &'static str) -> Variable<K> {
+    with_unit(v, unit, None)
+}
+
+/// The wave-variable input `c` of a TLM line end (Pa).
+pub const fn wave_input<K: Copy>(key: K, vr: u32, start: f64) -> Variable<K> {
+    si(
+        input(key, "c", vr, start, "wave variable of the line at this end"),
+        "Pa",
+    )
+}
+
+/// The characteristic-impedance input `zc` of a TLM line end (Pa.s/m3).
+pub const fn impedance_input<K: Copy>(key: K, vr: u32) -> Variable<K> {
+    si(
+        input(
+            key,
+            "zc",
+            vr,
+            LineParams::DEFAULT.impedance(),
+            "characteristic impedance of the line (> 0)",
+        ),
+        "Pa.s/m3",
+    )
+}
 
 const fn unit(
     name: &'static str,
