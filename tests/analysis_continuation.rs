@@ -18,21 +18,8 @@ use relief_valve::model::{ReliefValve, State, ValveParams};
 use relief_valve::sim::{SimOptions, Simulator};
 use relief_valve::solver::Tolerances;
 
-const SECTION: f64 = 9.7;
-
-fn setup(q: f64) -> MapSetup {
-    MapSetup {
-        params: ValveParams {
-            q,
-            ..ValveParams::default()
-        },
-        param: Param::Q,
-        section: SECTION,
-        returns: 1,
-        max_return_time: 50.0,
-        sim: SimOptions::default(),
-    }
-}
+mod continuation_setup;
+use continuation_setup::{SECTION, setup};
 
 /// The branch from the attractor at `from` towards `to`.
 fn branch(from: f64, to: f64) -> (MapSetup, Branch) {

@@ -4,32 +4,17 @@
 //! its derivative.
 
 use nalgebra::{Vector2, Vector4};
-use relief_valve::analysis::bifurcation::Param;
 use relief_valve::analysis::continuation::branch::{Settings, SpecialKind, Stop};
 use relief_valve::analysis::continuation::grazing::{ItineraryBranch, continue_from};
 use relief_valve::analysis::continuation::itinerary::{Feature, FeatureKind};
 use relief_valve::analysis::continuation::section_map::MapSetup;
 use relief_valve::analysis::continuation::shooting::{NewtonOptions, attractor, fixed_point};
 use relief_valve::analysis::map::section_map;
-use relief_valve::model::ValveParams;
 use relief_valve::sim::SimOptions;
 use relief_valve::solver::Tolerances;
 
-const SECTION: f64 = 9.7;
-
-fn setup(q: f64) -> MapSetup {
-    MapSetup {
-        params: ValveParams {
-            q,
-            ..ValveParams::default()
-        },
-        param: Param::Q,
-        section: SECTION,
-        returns: 1,
-        max_return_time: 50.0,
-        sim: SimOptions::default(),
-    }
-}
+mod continuation_setup;
+use continuation_setup::{SECTION, setup};
 
 fn settings(from: f64, to: f64) -> Settings {
     Settings {
