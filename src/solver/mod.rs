@@ -428,17 +428,22 @@ impl<const N: usize> Integrator<N> {
         &self.w
     }
 
-    /// Start (or restart after a discontinuity) at (t, y): evaluates f once, forgets the dense
-    /// output, keeps the last step-size proposal if there is one, else chooses one with
-    /// Hairer's `hinit` (one more evaluation).
+    /// Start (or restart after a discontinuity) at (t, y): evaluates f once (not for the Taylor
+    /// method, whose series starts from `y` alone), forgets the dense output, keeps the last
+    /// step-size proposal if there is one, else chooses one with Hairer's `hinit` (one more
+    /// evaluation).
     pub fn restart<S: OdeSystem<N>>(&mut self, sys: &S, t: f64, y: State<N>) {
-        let dy = sys.rhs(t, &y);
-        self.stats.evaluations += 1;
         self.started = true;
         self.t = t;
         self.y = y;
-        self.dy = dy;
-        self.dy_valid = true;
+        if self.method == Method::Taylor {
+            self.dy = State::<N>::repeat(f64::NAN);
+            self.dy_valid = false;
+        } else {
+            self.dy = sys.rhs(t, &y);
+            self.stats.evaluations += 1;
+            self.dy_valid = true;
+        }
         self.forget_step();
         // The step history ends at a discontinuity: restart Lund stabilisation as Hairer does.
         self.facold = FACOLD_MIN;
@@ -476,7 +481,9 @@ impl<const N: usize> Integrator<N> {
         &self.y
     }
 
-    /// f(t, y) at the current point (FSAL). NaN after `truncate` until `restart`/`step`.
+    /// f(t, y) at the current point (FSAL). NaN after `truncate` until `restart`/`step`, and
+    /// always for the Taylor method, which never needs it (its series holds f at a step's
+    /// start: `dy_prev`).
     pub fn dy(&self) -> &State<N> {
         &self.dy
     }

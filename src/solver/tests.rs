@@ -654,8 +654,8 @@ fn taylor_adaptive_runs_meet_the_tolerance_without_rejections() {
     eprintln!("taylor: error {err:e}, {s:?}");
     assert!(err < 50.0 * tol.rtol, "error {err:e}");
     assert_eq!(s.rejected, 0);
-    // One series per step, and the one evaluation of the start.
-    assert_eq!(s.evaluations, s.steps + 1);
+    // One series per step, and no evaluation of the field at the start.
+    assert_eq!(s.evaluations, s.steps);
 
     let mut ig = started(Method::Taylor, tol, &SeriesExpSin, State::<1>::new(1.0));
     run_to(&mut ig, &SeriesExpSin, t_end);
