@@ -65,21 +65,6 @@ fn cap_within<const N: usize>(c: &Coefficients<N>, p: usize, scale: &State<N>, c
     term_within(c, p - 1, h_prev, scale) && term_within(c, p, h_prev * cap, scale)
 }
 
-/// [`step_size`] capped at `cap`: the cap itself when [`cap_within`], found without the two
-/// powers.
-fn capped_step_size<const N: usize>(
-    c: &Coefficients<N>,
-    p: usize,
-    scale: &State<N>,
-    cap: f64,
-) -> f64 {
-    if cap_within(c, p, scale, cap) {
-        cap
-    } else {
-        step_size(c, p, scale).min(cap)
-    }
-}
-
 /// The lowest order `q ≤ p` whose last two terms at the step `h` are within the error scale, as
 /// in [`step_size`]: a step cut short of Jorba–Zou's (by a caller that knows an event is near)
 /// needs fewer terms, and the dense output, the root isolation and the next such step are
@@ -120,21 +105,6 @@ pub(super) fn value<const N: usize>(c: &Coefficients<N>, p: usize, tau: f64) -> 
         v = v * tau + ck;
     }
     v
-}
-
-/// The polynomial and its derivative at `τ` (one Horner pass).
-pub(super) fn value_and_derivative<const N: usize>(
-    c: &Coefficients<N>,
-    p: usize,
-    tau: f64,
-) -> (State<N>, State<N>) {
-    let mut v = c[p];
-    let mut d = State::<N>::zeros();
-    for k in (0..p).rev() {
-        d = d * tau + v;
-        v = v * tau + c[k];
-    }
-    (v, d)
 }
 
 impl<const N: usize> Integrator<N> {
@@ -192,7 +162,7 @@ impl<const N: usize> Integrator<N> {
         };
         // Into the spare buffer: on error the last step's polynomial stays as it was.
         let spare = 1 - self.active;
-        let scale = loop {
+        let (scale, cap_holds) = loop {
             let c = &mut self.series[spare];
             c[0] = self.y;
             if !sys.series(self.t, &mut c[..=p]) {
@@ -207,17 +177,20 @@ impl<const N: usize> Integrator<N> {
                 return Err(SolverError::NonFinite { t: self.t });
             }
             let scale = error_scale(c, &self.tol, &self.w);
-            match cap {
-                Some(h) if p < p_full && !cap_within(c, p, &scale, h.min(H_MAX)) => p = p_full,
-                _ => break scale,
+            let holds = cap.is_some_and(|h| cap_within(c, p, &scale, h.min(H_MAX)));
+            if cap.is_some() && !holds && p < p_full {
+                p = p_full;
+                continue;
             }
+            break (scale, holds);
         };
         let c = &self.series[spare];
         let (h, t_new) = match fixed {
             Some(h) => (h, self.t + h),
             None => {
                 let h = match cap {
-                    Some(cap) => capped_step_size(c, p, &scale, cap.min(H_MAX)),
+                    Some(cap) if cap_holds => cap.min(H_MAX),
+                    Some(cap) => step_size(c, p, &scale).min(cap.min(H_MAX)),
                     None => step_size(c, p, &scale).min(H_MAX),
                 };
                 if h.is_nan() || h < min_step(self.t) {
@@ -242,8 +215,8 @@ impl<const N: usize> Integrator<N> {
         } else {
             p
         };
-        let (y_new, dy_new) = value_and_derivative(c, p, h);
-        if !t_new.is_finite() || !all_finite(&y_new) || !all_finite(&dy_new) {
+        let y_new = value(c, p, h);
+        if !t_new.is_finite() || !all_finite(&y_new) {
             return Err(SolverError::NonFinite { t: self.t });
         }
         self.t_prev = self.t;
@@ -251,8 +224,8 @@ impl<const N: usize> Integrator<N> {
         self.dy_prev = c[1];
         self.t = t_new;
         self.y = y_new;
-        self.dy = dy_new;
-        self.dy_valid = true;
+        self.dy = State::<N>::repeat(f64::NAN);
+        self.dy_valid = false;
         self.y_end = y_new;
         self.h_step = h;
         self.active = spare;
@@ -280,15 +253,10 @@ mod tests {
         let c = [State::<2>::new(1.0, 2.0); MAX_TERMS];
         assert_eq!(horner(&[1.0, 1.0], 2.0), 3.0);
         assert_eq!(component(&c, 2, 1, 1.0), 6.0);
-        let (v, d) = value_and_derivative(&c, 2, 1.0);
-        assert_eq!(v, State::<2>::new(3.0, 6.0));
-        assert_eq!(d, State::<2>::new(3.0, 6.0));
-        // 1 + 2τ + 3τ² at τ = 2: 17, derivative 2 + 6τ = 14.
+        assert_eq!(value(&c, 2, 1.0), State::<2>::new(3.0, 6.0));
+        // 1 + 2τ + 3τ² at τ = 2: 17.
         let mut c = [State::<1>::zeros(); MAX_TERMS];
         (c[0][0], c[1][0], c[2][0]) = (1.0, 2.0, 3.0);
-        assert_eq!(
-            value_and_derivative(&c, 2, 2.0),
-            (State::<1>::new(17.0), State::<1>::new(14.0))
-        );
+        assert_eq!(value(&c, 2, 2.0), State::<1>::new(17.0));
     }
 }
