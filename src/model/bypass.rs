@@ -68,18 +68,25 @@ pub fn decide<const N: usize>(
     if !(v < 0.0 && a_y < 0.0) {
         return BypassVerdict::NotAccumulating;
     }
-    let end_state = bypass_map(y, f_y, r, a_y);
+    // Q(y, a) = y + (s·f(y) + W)·k with s = 2r/a and k = v/(1 − r): the two divisions that
+    // do not wait for each other, once; the test's difference Q(y, a(y)) − Q(y, a(Q)) is
+    // then (s_y − s_Q)·k·f(y), without the cancellation of subtracting the two states.
+    let k = v / (1.0 - r);
+    let s_y = 2.0 * r / a_y;
+    let mut end_state = y + (f_y * s_y + reset_direction::<N>(r)) * k;
+    end_state[LIFT] = 0.0;
+    end_state[VELOCITY] = 0.0;
     let a_q = accel(&end_state);
     // NaN counts as "would leave": the bypass must be sure.
     if a_q.is_nan() || a_q >= 0.0 {
         return BypassVerdict::WouldLeave;
     }
-    let difference = (bypass_map_raw(y, f_y, r, a_y) - bypass_map_raw(y, f_y, r, a_q)).amax();
+    let difference = f_y.amax() * ((s_y - 2.0 * r / a_q) * k).abs();
     if difference.is_nan() || difference >= eps {
         return BypassVerdict::NotConverged { difference };
     }
     BypassVerdict::Apply(Bypass {
-        chatter_time: chatter_time(r, a_y, v),
+        chatter_time: s_y * k,
         end_state,
     })
 }
