@@ -74,9 +74,11 @@ pub enum AnalysisError {
 #[derive(Debug, Default)]
 struct SectionRecorder {
     crossings: usize,
+    last_crossing_time: Option<f64>,
     impacts: u64,
     complete: bool,
     keep_from: usize,
+    wanted: usize,
     points: Vec<SectionPoint>,
 }
 
@@ -101,8 +103,13 @@ impl Observer<3> for SectionRecorder {
             });
         }
         self.crossings += 1;
+        self.last_crossing_time = Some(time);
         self.impacts = 0;
         self.complete = false;
+    }
+
+    fn done(&self) -> bool {
+        self.crossings >= self.wanted
     }
 }
 
@@ -131,8 +138,8 @@ pub fn release_simulator(
 }
 
 /// Runs `sim` (which must have a section set) through `transient + samples` crossings and
-/// returns the last `samples` of them. The simulator stops just after the last crossing (within
-/// one slice), so a continuation can go on from it.
+/// returns the last `samples` of them. The simulator stops at the end of the step or event
+/// holding the last crossing, so a continuation can go on from it.
 pub fn section_returns(
     sim: &mut Simulator<ReliefValve, 3>,
     returns: &ReturnOptions,
@@ -151,24 +158,24 @@ pub fn section_returns(
     let wanted = returns.transient + returns.samples;
     let mut rec = SectionRecorder {
         keep_from: returns.transient,
+        wanted,
         ..Default::default()
     };
-    // Short slices stop the run soon after the last crossing.
-    const SLICE: f64 = 0.25;
-    let mut last_crossing_time = sim.time();
-    let mut seen = 0;
+    // The recorder ends the run at the step or event holding the last crossing. Each run goes
+    // at most the return time past the last crossing, so every gap between crossings inside
+    // one is shorter than that.
+    let mut last = sim.time();
     while rec.crossings < wanted {
-        if sim.time() - last_crossing_time > returns.max_return_time {
-            return Err(AnalysisError::NoReturn {
-                time: last_crossing_time,
-                max_time: returns.max_return_time,
-            });
-        }
-        let target = sim.time() + SLICE;
-        sim.advance_to(target, &mut rec)?;
-        if rec.crossings > seen {
-            seen = rec.crossings;
-            last_crossing_time = sim.time();
+        let seen = rec.crossings;
+        sim.advance_to((last + returns.max_return_time).max(sim.time()), &mut rec)?;
+        match rec.last_crossing_time {
+            Some(time) if rec.crossings > seen => last = time,
+            _ => {
+                return Err(AnalysisError::NoReturn {
+                    time: last,
+                    max_time: returns.max_return_time,
+                });
+            }
         }
     }
     rec.points.truncate(returns.samples);

@@ -145,11 +145,16 @@ pub enum SimError {
     BadSection(Section),
 }
 
-/// Receives what a run produces. Both methods default to doing nothing.
+/// Receives what a run produces. The methods default to doing nothing, and to never ending it.
 pub trait Observer<const N: usize> {
     fn on_event(&mut self, _event: &Event<N>) {}
     fn on_sample(&mut self, _time: f64, _state: &State<N>, _mode: Mode) {}
     fn on_section(&mut self, _time: f64, _state: &State<N>, _mode: Mode) {}
+    /// Whether the observer has what it needs: the run then ends where the step or event that
+    /// brought it ends, as at a target, so going on later continues the same trajectory.
+    fn done(&self) -> bool {
+        false
+    }
 }
 
 impl<const N: usize> Observer<N> for () {}
@@ -299,7 +304,8 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         }
     }
 
-    /// Advances to `target`, reporting every event to `observer`.
+    /// Advances to `target`, reporting every event to `observer`, or less far if the observer
+    /// is [`Observer::done`] before.
     pub fn advance_to<O: Observer<N>>(
         &mut self,
         target: f64,
@@ -374,7 +380,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         let mut steps = 0u64;
         loop {
             if self.pending.is_none() {
-                if self.time >= target {
+                if self.time >= target || observer.done() {
                     break;
                 }
                 if steps >= self.options.max_steps_per_call {
