@@ -217,6 +217,9 @@ pub struct Simulator<M, const N: usize> {
     stale: bool,
     /// The integrator's last step reaches past `time`: the rest of it is still to be used.
     pending: Option<Pending>,
+    /// The state at the impact the last location found, when the location evaluated it on
+    /// the way (a Taylor step's): the event then need not evaluate the dense output again.
+    located_state: Option<(f64, State<N>)>,
     time: f64,
     state: State<N>,
     counts: Counts,
@@ -249,6 +252,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             mode,
             stale: true,
             pending: None,
+            located_state: None,
             time,
             state,
             counts: Counts::default(),
@@ -423,7 +427,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
                     self.check_state()?;
                 }
                 Some(t_event) => {
-                    let y_event = self.dense_at(t_event);
+                    let y_event = self.event_state(t_event);
                     self.integrator.truncate(t_event, y_event);
                     self.time = t_event;
                     self.state = y_event;
@@ -459,6 +463,14 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
     fn dense_at(&mut self, t: f64) -> State<N> {
         self.ensure_dense();
         self.integrator.dense(t)
+    }
+
+    /// The state at the located event `t`: the one the location evaluated there, if any.
+    fn event_state(&mut self, t: f64) -> State<N> {
+        match self.located_state.take() {
+            Some((at, y)) if at == t => y,
+            _ => self.dense_at(t),
+        }
     }
 
     /// Takes a transition: new mode and state, counters, and (for stick) an immediate release
@@ -523,8 +535,11 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
 
     /// The first impact in the last step, if any: the lift crossing zero downwards.
     fn locate_impact(&mut self) -> Option<f64> {
+        self.located_state = None;
         if self.integrator.polynomial().is_some() {
-            return self.locate_impact_on_polynomial();
+            let (t, state) = self.locate_impact_on_polynomial()?;
+            self.located_state = state.map(|y| (t, y));
+            return Some(t);
         }
         let (t0, t1) = (self.integrator.t_prev(), self.integrator.t());
         let (y0, y1) = (*self.integrator.y_prev(), *self.integrator.y());
@@ -563,11 +578,12 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         }
         // No curvature at hand: Halley's iteration is Newton's.
         let lift_and_rate = |t: f64| (lift(t), integ.dense_component(VELOCITY, t), 0.0);
-        refine_impact(lift, lift_and_rate, (a, lift(a)), (b, lift(b)), b)
+        refine_impact(lift, lift_and_rate, (a, lift(a)), (b, lift(b)), b, |_| None)
     }
 
-    /// The first impact on a Taylor step: isolated among all the lift's roots in the step.
-    fn locate_impact_on_polynomial(&self) -> Option<f64> {
+    /// The first impact on a Taylor step: isolated among all the lift's roots in the step; with
+    /// the state there when the refinement evaluated it.
+    fn locate_impact_on_polynomial(&self) -> Option<(f64, Option<State<N>>)> {
         let integ = &self.integrator;
         let c = integ.polynomial()?;
         let n = c.len().min(MAX_TERMS);
@@ -584,7 +600,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         let (lo, hi) = poly::first_fall(lift, 0.0, t1 - t0)?;
         if hi == lo {
             // Moving into the seat from the start: the impact is now.
-            return Some(t0 + lo);
+            return Some((t0 + lo, None));
         }
         let mut velocity = [0.0; MAX_TERMS];
         for (v, ck) in velocity.iter_mut().zip(c) {
@@ -650,7 +666,38 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         } else {
             b
         };
-        refine_impact(lift_at, lift_and_rate, (a, lift_a), (b, lift_b), start)
+        // Where Halley's next iterate is the root to rounding, the lift at it and at its two
+        // neighbours, evaluated side by side, settle the impact, with the state there.
+        let state_at = |t: f64| {
+            if t == t1 {
+                y1
+            } else {
+                state_even_odd(&c[..n], t - t0)
+            }
+        };
+        let mut settled = None;
+        let settle = |t: f64| {
+            let (below, above) = (t.next_down(), t.next_up());
+            let (lift_below, y, y_above) = (lift_at(below), state_at(t), state_at(above));
+            let found = if lift_below > 0.0 && y[LIFT] <= 0.0 {
+                (t, y)
+            } else if y[LIFT] > 0.0 && y_above[LIFT] <= 0.0 {
+                (above, y_above)
+            } else {
+                return None;
+            };
+            settled = Some(found.1);
+            Some(found.0)
+        };
+        let t = refine_impact(
+            lift_at,
+            lift_and_rate,
+            (a, lift_a),
+            (b, lift_b),
+            start,
+            settle,
+        )?;
+        Some((t, settled))
     }
 
     /// The release in the last step, if any: the release indicator rising through zero.
@@ -768,14 +815,33 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
     }
 }
 
+/// `Σ c[k]·τ^k` for a polynomial with state coefficients, each component as
+/// [`series::horner_even_odd`] gives it (the same operations, so the same values).
+fn state_even_odd<const N: usize>(c: &[State<N>], tau: f64) -> State<N> {
+    let tau2 = tau * tau;
+    let pairs = c.chunks_exact(2);
+    let (mut even, mut odd) = match pairs.remainder() {
+        [top] => (*top, State::<N>::zeros()),
+        _ => (State::<N>::zeros(), State::<N>::zeros()),
+    };
+    for pair in pairs.rev() {
+        even = even * tau2 + pair[0];
+        odd = odd * tau2 + pair[1];
+    }
+    even + odd * tau
+}
+
 /// The impact in `[a, b]`, given the lift positive at `a` and not at `b` (with those values),
-/// the lift alone and with its rate at any time, and where Newton starts (`b` unless inside).
+/// the lift alone and with its rate (and curvature, or 0) at any time, where Newton starts
+/// (`b` unless inside), and `settle`: given a time that is the root to rounding, the impact if
+/// it is there or at the next double (the lift positive just before it, not at it).
 fn refine_impact(
     lift: impl Fn(f64) -> f64,
     lift_and_rate: impl Fn(f64) -> (f64, f64, f64),
     (a, lift_a): (f64, f64),
     (b, lift_b): (f64, f64),
     start: f64,
+    mut settle: impl FnMut(f64) -> Option<f64>,
 ) -> Option<f64> {
     // Halley on the dense output (Newton where the curvature is not given), the lift's rate
     // being the velocity, narrows the bracket in two or three evaluations; the bracketing
@@ -808,6 +874,17 @@ fn refine_impact(
         let next = t - correction;
         if !(next > lo && next < hi) {
             break;
+        }
+        // Halley's error after this step is about K·|correction|³, K = (g''/(2·g'))² (within
+        // 15 % of the next correction on the bench's impacts): below an eighth of an ulp,
+        // `next` is the root to rounding, and evaluating it to confirm that is not needed.
+        let k = bend / (2.0 * rate);
+        let error = k * k * correction.abs().powi(3);
+        if bend != 0.0
+            && error <= 0.125 * f64::EPSILON * next.abs()
+            && let Some(found) = settle(next)
+        {
+            return Some(found);
         }
         t = next;
         (g, rate, bend) = lift_and_rate(next);
