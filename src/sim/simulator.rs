@@ -659,7 +659,11 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             let root = (l2 * l2 - 4.0 * l1 * l3).sqrt();
             let denominator = root - l2;
             if denominator > 0.0 {
-                t0 + 2.0 * l1 / denominator
+                // One more term of the series reversion: a Newton step on l1 + … + l4·τ³, whose
+                // derivative at the cubic's root is −√(l2² − 4·l1·l3).
+                let tau = 2.0 * l1 / denominator;
+                let l4 = if n > 4 { lift[4] } else { 0.0 };
+                t0 + (tau + tau * tau * tau * (l4 / root))
             } else {
                 t0 - l1 / l2
             }
