@@ -947,3 +947,61 @@ fn crossing_with(
         Err(_) => None,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// τ·(0.7 − τ)·(1 + 0.2·τ + 0.05·τ²): a flight from the seat, back on it near τ = 0.7.
+    const FLIGHT: [f64; 5] = [0.0, 0.7, -0.86, -0.165, -0.05];
+
+    fn derivative(c: &[f64]) -> Vec<f64> {
+        c.iter()
+            .enumerate()
+            .skip(1)
+            .map(|(k, v)| k as f64 * v)
+            .collect()
+    }
+
+    #[test]
+    fn settling_halleys_iterate_finds_the_impact_of_the_bracketing_search() {
+        let t0 = 2.5;
+        let (rate, bend) = (derivative(&FLIGHT), derivative(&derivative(&FLIGHT)));
+        // Positive just after the seat, as on a step from it.
+        let lift = |t: f64| match series::horner_even_odd(&FLIGHT, t - t0) {
+            l if t == t0 && l == 0.0 => 1.0,
+            l => l,
+        };
+        let lift_and_rate = |t: f64| {
+            let tau = t - t0;
+            let (v, a) = (
+                series::horner_even_odd(&rate, tau),
+                series::horner_even_odd(&bend, tau),
+            );
+            (lift(t), v, a)
+        };
+        let (a, b) = (t0, t0 + 1.0);
+        let mut asked = Vec::new();
+        let settle = |t: f64| {
+            asked.push(t);
+            let (below, above) = (t.next_down(), t.next_up());
+            if lift(below) > 0.0 && lift(t) <= 0.0 {
+                Some(t)
+            } else if lift(t) > 0.0 && lift(above) <= 0.0 {
+                Some(above)
+            } else {
+                None
+            }
+        };
+        let start = t0 + 0.69;
+        let settled = refine_impact(lift, lift_and_rate, (a, 1.0), (b, lift(b)), start, settle);
+        let searched = refine_impact(lift, lift_and_rate, (a, 1.0), (b, lift(b)), start, |_| None);
+        let settled = settled.expect("an impact");
+        assert!(
+            !asked.is_empty(),
+            "no iterate was taken as the root to rounding"
+        );
+        assert!(lift(settled.next_down()) > 0.0 && lift(settled) <= 0.0);
+        assert_eq!(Some(settled), searched);
+    }
+}
