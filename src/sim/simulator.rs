@@ -222,6 +222,9 @@ pub struct Simulator<M, const N: usize> {
     stale: bool,
     /// The integrator's last step reaches past `time`: the rest of it is still to be used.
     pending: Option<Pending>,
+    /// The state at the impact the last location found, when the location evaluated it on
+    /// the way (a Taylor step's): the event then need not evaluate the dense output again.
+    located_state: Option<(f64, State<N>)>,
     time: f64,
     state: State<N>,
     counts: Counts,
@@ -254,6 +257,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             mode,
             stale: true,
             pending: None,
+            located_state: None,
             time,
             state,
             counts: Counts::default(),
@@ -429,7 +433,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
                     self.check_state()?;
                 }
                 Some(t_event) => {
-                    let y_event = self.dense_at(t_event);
+                    let y_event = self.event_state(t_event);
                     self.integrator.truncate(t_event, y_event);
                     self.time = t_event;
                     self.state = y_event;
@@ -465,6 +469,14 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
     fn dense_at(&mut self, t: f64) -> State<N> {
         self.ensure_dense();
         self.integrator.dense(t)
+    }
+
+    /// The state at the located event `t`: the one the location evaluated there, if any.
+    fn event_state(&mut self, t: f64) -> State<N> {
+        match self.located_state.take() {
+            Some((at, y)) if at == t => y,
+            _ => self.dense_at(t),
+        }
     }
 
     /// Takes a transition: new mode and state, counters, and (for stick) an immediate release
@@ -529,8 +541,11 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
 
     /// The first impact in the last step, if any: the lift crossing zero downwards.
     fn locate_impact(&mut self) -> Option<f64> {
+        self.located_state = None;
         if self.integrator.polynomial().is_some() {
-            return self.locate_impact_on_polynomial();
+            let (t, state) = self.locate_impact_on_polynomial()?;
+            self.located_state = state.map(|y| (t, y));
+            return Some(t);
         }
         let (t0, t1) = (self.integrator.t_prev(), self.integrator.t());
         let (y0, y1) = (*self.integrator.y_prev(), *self.integrator.y());
@@ -569,11 +584,12 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         }
         // No curvature at hand: Halley's iteration is Newton's.
         let lift_and_rate = |t: f64| (lift(t), integ.dense_component(VELOCITY, t), 0.0);
-        refine_impact(lift, lift_and_rate, (a, lift(a)), (b, lift(b)), b)
+        refine_impact(lift, lift_and_rate, (a, lift(a)), (b, lift(b)), b, |_| None)
     }
 
-    /// The first impact on a Taylor step: isolated among all the lift's roots in the step.
-    fn locate_impact_on_polynomial(&self) -> Option<f64> {
+    /// The first impact on a Taylor step: isolated among all the lift's roots in the step; with
+    /// the state there when the refinement evaluated it.
+    fn locate_impact_on_polynomial(&self) -> Option<(f64, Option<State<N>>)> {
         let integ = &self.integrator;
         let c = integ.polynomial()?;
         let n = c.len().min(MAX_TERMS);
@@ -590,7 +606,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
         let (lo, hi) = poly::first_fall(lift, 0.0, t1 - t0)?;
         if hi == lo {
             // Moving into the seat from the start: the impact is now.
-            return Some(t0 + lo);
+            return Some((t0 + lo, None));
         }
         let mut velocity = [0.0; MAX_TERMS];
         for (v, ck) in velocity.iter_mut().zip(c) {
@@ -649,14 +665,49 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             let root = (l2 * l2 - 4.0 * l1 * l3).sqrt();
             let denominator = root - l2;
             if denominator > 0.0 {
-                t0 + 2.0 * l1 / denominator
+                // One more term of the series reversion: a Newton step on l1 + … + l4·τ³, whose
+                // derivative at the cubic's root is −√(l2² − 4·l1·l3).
+                let tau = 2.0 * l1 / denominator;
+                let l4 = if n > 4 { lift[4] } else { 0.0 };
+                t0 + (tau + tau * tau * tau * (l4 / root))
             } else {
                 t0 - l1 / l2
             }
         } else {
             b
         };
-        refine_impact(lift_at, lift_and_rate, (a, lift_a), (b, lift_b), start)
+        // Where Halley's next iterate is the root to rounding, the lift at it and at its two
+        // neighbours, evaluated side by side, settle the impact, with the state there.
+        let state_at = |t: f64| {
+            if t == t1 {
+                y1
+            } else {
+                state_even_odd(&c[..n], t - t0)
+            }
+        };
+        let mut settled = None;
+        let settle = |t: f64| {
+            let (below, above) = (t.next_down(), t.next_up());
+            let (lift_below, y, y_above) = (lift_at(below), state_at(t), state_at(above));
+            let found = if lift_below > 0.0 && y[LIFT] <= 0.0 {
+                (t, y)
+            } else if y[LIFT] > 0.0 && y_above[LIFT] <= 0.0 {
+                (above, y_above)
+            } else {
+                return None;
+            };
+            settled = Some(found.1);
+            Some(found.0)
+        };
+        let t = refine_impact(
+            lift_at,
+            lift_and_rate,
+            (a, lift_a),
+            (b, lift_b),
+            start,
+            settle,
+        )?;
+        Some((t, settled))
     }
 
     /// The release in the last step, if any: the release indicator rising through zero.
@@ -774,14 +825,33 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
     }
 }
 
+/// `Σ c[k]·τ^k` for a polynomial with state coefficients, each component as
+/// [`series::horner_even_odd`] gives it (the same operations, so the same values).
+fn state_even_odd<const N: usize>(c: &[State<N>], tau: f64) -> State<N> {
+    let tau2 = tau * tau;
+    let pairs = c.chunks_exact(2);
+    let (mut even, mut odd) = match pairs.remainder() {
+        [top] => (*top, State::<N>::zeros()),
+        _ => (State::<N>::zeros(), State::<N>::zeros()),
+    };
+    for pair in pairs.rev() {
+        even = even * tau2 + pair[0];
+        odd = odd * tau2 + pair[1];
+    }
+    even + odd * tau
+}
+
 /// The impact in `[a, b]`, given the lift positive at `a` and not at `b` (with those values),
-/// the lift alone and with its rate at any time, and where Newton starts (`b` unless inside).
+/// the lift alone and with its rate (and curvature, or 0) at any time, where Newton starts
+/// (`b` unless inside), and `settle`: given a time that is the root to rounding, the impact if
+/// it is there or at the next double (the lift positive just before it, not at it).
 fn refine_impact(
     lift: impl Fn(f64) -> f64,
     lift_and_rate: impl Fn(f64) -> (f64, f64, f64),
     (a, lift_a): (f64, f64),
     (b, lift_b): (f64, f64),
     start: f64,
+    mut settle: impl FnMut(f64) -> Option<f64>,
 ) -> Option<f64> {
     // Halley on the dense output (Newton where the curvature is not given), the lift's rate
     // being the velocity, narrows the bracket in two or three evaluations; the bracketing
@@ -814,6 +884,17 @@ fn refine_impact(
         let next = t - correction;
         if !(next > lo && next < hi) {
             break;
+        }
+        // Halley's error after this step is about K·|correction|³, K = (g''/(2·g'))² (within
+        // 15 % of the next correction on the bench's impacts): below an eighth of an ulp,
+        // `next` is the root to rounding, and evaluating it to confirm that is not needed.
+        let k = bend / (2.0 * rate);
+        let error = k * k * correction.abs().powi(3);
+        if bend != 0.0
+            && error <= 0.125 * f64::EPSILON * next.abs()
+            && let Some(found) = settle(next)
+        {
+            return Some(found);
         }
         t = next;
         (g, rate, bend) = lift_and_rate(next);
@@ -870,5 +951,63 @@ fn crossing_with(
         // The bracket found so far is still a valid one, only wider than asked.
         Err(RootError::MaxIterations { best }) => Some(best),
         Err(_) => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// τ·(0.7 − τ)·(1 + 0.2·τ + 0.05·τ²): a flight from the seat, back on it near τ = 0.7.
+    const FLIGHT: [f64; 5] = [0.0, 0.7, -0.86, -0.165, -0.05];
+
+    fn derivative(c: &[f64]) -> Vec<f64> {
+        c.iter()
+            .enumerate()
+            .skip(1)
+            .map(|(k, v)| k as f64 * v)
+            .collect()
+    }
+
+    #[test]
+    fn settling_halleys_iterate_finds_the_impact_of_the_bracketing_search() {
+        let t0 = 2.5;
+        let (rate, bend) = (derivative(&FLIGHT), derivative(&derivative(&FLIGHT)));
+        // Positive just after the seat, as on a step from it.
+        let lift = |t: f64| match series::horner_even_odd(&FLIGHT, t - t0) {
+            l if t == t0 && l == 0.0 => 1.0,
+            l => l,
+        };
+        let lift_and_rate = |t: f64| {
+            let tau = t - t0;
+            let (v, a) = (
+                series::horner_even_odd(&rate, tau),
+                series::horner_even_odd(&bend, tau),
+            );
+            (lift(t), v, a)
+        };
+        let (a, b) = (t0, t0 + 1.0);
+        let mut asked = Vec::new();
+        let settle = |t: f64| {
+            asked.push(t);
+            let (below, above) = (t.next_down(), t.next_up());
+            if lift(below) > 0.0 && lift(t) <= 0.0 {
+                Some(t)
+            } else if lift(t) > 0.0 && lift(above) <= 0.0 {
+                Some(above)
+            } else {
+                None
+            }
+        };
+        let start = t0 + 0.69;
+        let settled = refine_impact(lift, lift_and_rate, (a, 1.0), (b, lift(b)), start, settle);
+        let searched = refine_impact(lift, lift_and_rate, (a, 1.0), (b, lift(b)), start, |_| None);
+        let settled = settled.expect("an impact");
+        assert!(
+            !asked.is_empty(),
+            "no iterate was taken as the root to rounding"
+        );
+        assert!(lift(settled.next_down()) > 0.0 && lift(settled) <= 0.0);
+        assert_eq!(Some(settled), searched);
     }
 }
