@@ -11,7 +11,8 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 pub const MAGIC: &[u8; 8] = b"RVFMUST\0";
-pub const FORMAT_VERSION: u32 = 1;
+/// Bumped when a serialized part changes (2: the simulator keeps the state at a located impact).
+pub const FORMAT_VERSION: u32 = 2;
 
 fn take<'a>(bytes: &mut &'a [u8], n: usize, what: &str) -> Result<&'a [u8], String> {
     if bytes.len() < n {
