@@ -14,7 +14,23 @@ use relief_valve::sim::SimOptions;
 use relief_valve::solver::Tolerances;
 
 mod continuation_setup;
-use continuation_setup::{SECTION, setup};
+use continuation_setup::SECTION;
+
+/// The continuation's map at rtol 1e-12. At the default 1e-10 its integration error, amplified
+/// near the grazings, sets the orbits on the branch from 0.0195 off the plain simulator's by a
+/// gap that grows from 3.4e-9 at the second grazing to 1.03e-8 at the ninth (the plain
+/// simulator's own part of it is the same to four digits at rtol 1e-10 … 1e-13); at 1e-12 no
+/// point is 7e-9 off through seventeen grazings. How many grazings the branch crosses before
+/// it is lost depends on rounding, so at the default tolerance `check_the_simulators` would
+/// test the integration error, not the continuation.
+fn setup(q: f64) -> MapSetup {
+    let mut s = continuation_setup::setup(q);
+    s.sim.tolerances = Tolerances {
+        rtol: 1e-12,
+        atol: 1e-14,
+    };
+    s
+}
 
 fn settings(from: f64, to: f64) -> Settings {
     Settings {
@@ -247,9 +263,9 @@ fn the_branch_from_0_0195_crosses_the_border_and_then_the_grazings() {
     check_grazings(&b);
     check_the_simulators(&b);
     check_stop(&b);
-    // Measured: 72 → 71 at q = 0.0200560767, … 58 → 57 at 0.0200576579, one at a time; then
-    // lost where a second flight reaches the seat while one is held (the plain return 1e-8
-    // from the held itinerary's orbit).
+    // Measured: 75 → 74 at q = 0.0200560420, … 44 → 43 at 0.0200951633, 32 grazings one at a
+    // time, to the interval's end. (At the default rtol 1e-10 the branch was lost after 15 or
+    // 16, where the plain return is 6e-9 from the held itinerary's orbit.)
     assert!(b.crossings.len() >= 15, "{} grazings", b.crossings.len());
     for w in b.crossings.windows(2) {
         assert_eq!(w[1].impacts[0], w[0].impacts[1]);
@@ -275,7 +291,8 @@ fn with_the_default_steps_every_grazing_past_the_border_is_located() {
     check_grazings(&b);
     check_the_simulators(&b);
     check_stop(&b);
-    // Measured: 55 → 54 → 53 → 52 → 51 from q = 0.0200592549 to 0.0200624020.
+    // Measured: 17 grazings, 55 → 54 at q = 0.0200592550 … 39 → 38 at 0.0201781450, to the
+    // interval's end (at the default rtol 1e-10: lost after 6 or 9, by rounding).
     assert!(b.crossings.len() >= 4, "{} grazings", b.crossings.len());
     assert_eq!(b.crossings[0].impacts, [55, 54]);
 }

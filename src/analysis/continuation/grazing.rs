@@ -38,7 +38,9 @@ const CORNER_STEP: f64 = 1e-4;
 /// the simulator's periodic orbit. Measured: at most 1e-10 along the branch from 0.0201 to
 /// 0.0202; 6.8e-8 to 7e-6 (and 55 to 72 impacts for the itinerary's 54) on the virtual family
 /// the branch from 0.0195 followed past 0.020059255 before this check; where a second flight
-/// reaches the seat while one is held, it jumps from below 1e-9 to 6e-9 over 1e-12 in q.
+/// reaches the seat while one is held, it jumps from below 1e-9 to 6e-9 over 1e-12 in q. (All
+/// at the default rtol 1e-10; at 1e-12 the branches from 0.0195 stay within it to the end of
+/// their intervals, across 17 and 32 grazings: `tests/analysis_continuation_grazing.rs`.)
 const PLAIN_GAP: f64 = 1e-9;
 
 /// The fraction of the next flight the seat stays ignored after the feature's time.
