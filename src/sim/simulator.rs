@@ -682,7 +682,7 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             if t == t1 {
                 y1
             } else {
-                state_even_odd(&c[..n], t - t0)
+                series::horner_even_odd_vector(&c[..n], t - t0)
             }
         };
         let mut settled = None;
@@ -823,22 +823,6 @@ impl<M: HybridModel<N>, const N: usize> Simulator<M, N> {
             grid.next += 1;
         }
     }
-}
-
-/// `Σ c[k]·τ^k` for a polynomial with state coefficients, each component as
-/// [`series::horner_even_odd`] gives it (the same operations, so the same values).
-fn state_even_odd<const N: usize>(c: &[State<N>], tau: f64) -> State<N> {
-    let tau2 = tau * tau;
-    let pairs = c.chunks_exact(2);
-    let (mut even, mut odd) = match pairs.remainder() {
-        [top] => (*top, State::<N>::zeros()),
-        _ => (State::<N>::zeros(), State::<N>::zeros()),
-    };
-    for pair in pairs.rev() {
-        even = even * tau2 + pair[0];
-        odd = odd * tau2 + pair[1];
-    }
-    even + odd * tau
 }
 
 /// The impact in `[a, b]`, given the lift positive at `a` and not at `b` (with those values),

@@ -132,6 +132,23 @@ pub fn horner_even_odd(c: &[f64], tau: f64) -> f64 {
     even + tau * odd
 }
 
+/// [`horner_even_odd`] of every component of a polynomial with vector coefficients (the same
+/// operations on each, so the same values as on its components).
+#[inline]
+pub fn horner_even_odd_vector<const N: usize>(c: &[super::State<N>], tau: f64) -> super::State<N> {
+    let tau2 = tau * tau;
+    let pairs = c.chunks_exact(2);
+    let (mut even, mut odd) = match pairs.remainder() {
+        [top] => (*top, super::State::<N>::zeros()),
+        _ => (super::State::<N>::zeros(), super::State::<N>::zeros()),
+    };
+    for pair in pairs.rev() {
+        even = even * tau2 + pair[0];
+        odd = odd * tau2 + pair[1];
+    }
+    even + odd * tau
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

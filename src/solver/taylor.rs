@@ -6,7 +6,7 @@
 //! itself, exact to the step's accuracy over the whole step, so events are located on it by
 //! root isolation ([`super::poly`]).
 
-use super::series::MAX_TERMS;
+use super::series::{self, MAX_TERMS};
 use super::{
     H_MAX, Integrator, OdeSystem, SolverError, State, Tolerances, all_finite, min_step, ratio,
 };
@@ -88,23 +88,27 @@ pub(super) fn sufficient_order<const N: usize>(
     p
 }
 
-/// Component `i` of the polynomial at `τ`.
+/// Component `i` of the polynomial at `τ`: that component of [`value`], by the same
+/// operations.
 #[inline]
 pub(super) fn component<const N: usize>(c: &Coefficients<N>, p: usize, i: usize, tau: f64) -> f64 {
-    let mut v = 0.0;
-    for k in (0..=p).rev() {
-        v = v * tau + c[k][i];
+    let tau2 = tau * tau;
+    let pairs = c[..=p].chunks_exact(2);
+    let (mut even, mut odd) = match pairs.remainder() {
+        [top] => (top[i], 0.0),
+        _ => (0.0, 0.0),
+    };
+    for pair in pairs.rev() {
+        even = even * tau2 + pair[0][i];
+        odd = odd * tau2 + pair[1][i];
     }
-    v
+    even + odd * tau
 }
 
-/// The polynomial at `τ`: every component of [`component`] in one Horner pass.
+/// The polynomial at `τ`, every component by even and odd parts as
+/// [`series::horner_even_odd`] evaluates it: two chains of half the length.
 pub(super) fn value<const N: usize>(c: &Coefficients<N>, p: usize, tau: f64) -> State<N> {
-    let mut v = c[p];
-    for ck in c[..p].iter().rev() {
-        v = v * tau + ck;
-    }
-    v
+    series::horner_even_odd_vector(&c[..=p], tau)
 }
 
 impl<const N: usize> Integrator<N> {
