@@ -141,3 +141,79 @@ fn impact_counts_per_return_match_the_simulate_event_log() {
         "the impact count should vary at q = {q}: {counts:?}"
     );
 }
+
+/// A section run that stops at its last wanted crossing has the crossings of one run through
+/// it, bit for bit, and stops at the end of the step that holds that crossing (steps are at
+/// most `max_step` long).
+#[test]
+fn section_returns_equal_one_long_run_and_stop_after_the_last_crossings_step() {
+    use relief_valve::analysis::poincare::{release_simulator, section_returns};
+    use relief_valve::model::{LIFT, State, VELOCITY};
+    use relief_valve::sim::{Mode, Observer};
+
+    struct Crossings(Vec<(f64, f64, f64)>);
+    impl Observer<3> for Crossings {
+        fn on_section(&mut self, time: f64, y: &State<3>, _mode: Mode) {
+            self.0.push((time, y[LIFT], y[VELOCITY]));
+        }
+    }
+    // Past the border (incomplete chatter, ≈ 36 impacts per return), as in the bifurcation.
+    let params = ValveParams {
+        q: 0.0205,
+        ..Default::default()
+    };
+    let options = SimOptions::default();
+    let returns = ReturnOptions {
+        transient: 60,
+        samples: 20,
+        ..Default::default()
+    };
+    let mut sim = release_simulator(&params, &options, THESIS_SECTION).unwrap();
+    let points = section_returns(&mut sim, &returns).unwrap();
+    assert_eq!(points.len(), 20);
+    let last = points.last().unwrap().time;
+    assert!(
+        sim.time() >= last && sim.time() - last <= options.max_step,
+        "stopped at {} after the last crossing at {last}",
+        sim.time()
+    );
+    let mut reference = release_simulator(&params, &options, THESIS_SECTION).unwrap();
+    let mut seen = Crossings(Vec::new());
+    reference.advance_to(last + 1.0, &mut seen).unwrap();
+    let kept = &seen.0[60..80];
+    for (p, &crossing) in points.iter().zip(kept) {
+        assert_eq!((p.time, p.lift, p.velocity), crossing);
+    }
+}
+
+/// A return longer than `max_return_time` is refused; a limit just above every return passes.
+#[test]
+fn a_return_longer_than_the_limit_is_refused() {
+    use relief_valve::analysis::poincare::{AnalysisError, release_simulator, section_returns};
+
+    // Every return takes ≈ 3.52 here.
+    let params = ValveParams {
+        q: 0.0205,
+        ..Default::default()
+    };
+    let run = |max_return_time| {
+        let mut sim = release_simulator(&params, &SimOptions::default(), THESIS_SECTION).unwrap();
+        let returns = ReturnOptions {
+            transient: 10,
+            samples: 10,
+            max_return_time,
+        };
+        section_returns(&mut sim, &returns)
+    };
+    let points = run(3.7).unwrap();
+    assert!(
+        points
+            .windows(2)
+            .all(|w| (w[1].time - w[0].time - 3.52).abs() < 0.01)
+    );
+    assert!(
+        matches!(run(3.4), Err(AnalysisError::NoReturn { .. })),
+        "{:?}",
+        run(3.4)
+    );
+}
