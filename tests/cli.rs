@@ -134,6 +134,8 @@ fn bad_input_exits_2_with_one_line() {
     assert_refused(&valve(&["simulate", "--t-end", "1", "--lift=-1"]), "lift");
     assert_refused(&valve(&["simulate", "--t-end", "NaN"]), "t-end");
     assert_refused(&valve(&["orbit", "--rtol", "NaN"]), "rtol");
+    assert_refused(&valve(&["bench", "--atol=-1", "--repeat", "1"]), "atol");
+    assert_refused(&valve(&["bench", "--sweep", "--atol", "1e-16"]), "--atol");
     assert_refused(
         &valve(&["simulate", "--t-end", "1", "--settle-speed", "NaN"]),
         "settle speed",

@@ -37,6 +37,9 @@ pub struct BenchArgs {
     /// Relative tolerance.
     #[arg(long, default_value_t = Tolerances::default().rtol)]
     pub rtol: f64,
+    /// Absolute tolerance (not with --sweep, whose atol is rtol/100).
+    #[arg(long, default_value_t = Tolerances::default().atol)]
+    pub atol: f64,
     /// Runs per method; the fastest is reported.
     #[arg(long, default_value_t = 20)]
     pub repeat: u32,
@@ -162,21 +165,30 @@ pub fn run(args: &BenchArgs) -> CliResult {
     }
     Tolerances {
         rtol: args.rtol,
-        ..Tolerances::default()
+        atol: args.atol,
     }
     .validate()?;
     let methods = args.method.map_or(Method::ALL.to_vec(), |m| vec![m]);
     if args.sweep {
+        if args.atol != Tolerances::default().atol {
+            return Err(CliError(
+                "--atol does not go with --sweep (its atol is rtol/100)".into(),
+            ));
+        }
         return sweep(args, &methods);
     }
     if args.csv.is_some() || args.svg.is_some() {
         return Err(CliError("--csv and --svg go with --sweep".into()));
     }
-    let at = |rtol| Tolerances {
-        rtol,
+    let reference = Tolerances {
+        rtol: REFERENCE_RTOL,
         ..Tolerances::default()
     };
-    let reference = measure(Method::Dop853, at(REFERENCE_RTOL), args.t_end, 1)?;
+    let reference = measure(Method::Dop853, reference, args.t_end, 1)?;
+    let tolerances = Tolerances {
+        rtol: args.rtol,
+        atol: args.atol,
+    };
     let q = ValveParams::default().q;
     if !args.json {
         println!(
@@ -202,7 +214,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
         );
     }
     for method in methods {
-        let m = measure(method, at(args.rtol), args.t_end, args.repeat)?;
+        let m = measure(method, tolerances, args.t_end, args.repeat)?;
         let agreement = compare(&m, &reference);
         let c = m.counts;
         let rate = c.impacts as f64 / m.wall;
