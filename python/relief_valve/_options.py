@@ -48,8 +48,9 @@ class Params:
 class Solver:
     """Integrator and impact options; names as the ``valve`` flags.
 
-    method: ``"dopri5"`` or ``"dop853"``; bypass: apply the chatter bypass (``False`` resolves
-    every impact down to ``settle_speed``).
+    method: ``"taylor"`` (the default, measured fastest), ``"dop853"`` or ``"dopri5"``;
+    bypass: apply the chatter bypass (``False`` resolves every impact down to
+    ``settle_speed``).
     """
 
     rtol: float = _S["rtol"]
