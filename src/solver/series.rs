@@ -118,33 +118,33 @@ pub fn horner(c: &[f64], tau: f64) -> f64 {
 /// rounding in about half the latency, for a search whose evaluations follow one another.
 #[inline]
 pub fn horner_even_odd(c: &[f64], tau: f64) -> f64 {
-    let tau2 = tau * tau;
-    let pairs = c.chunks_exact(2);
-    // An odd number of coefficients leaves the highest, of even degree, to start with.
-    let (mut even, mut odd) = match pairs.remainder() {
-        [top] => (*top, 0.0),
-        _ => (0.0, 0.0),
-    };
-    for pair in pairs.rev() {
-        even = even * tau2 + pair[0];
-        odd = odd * tau2 + pair[1];
-    }
-    even + tau * odd
+    horner_even_odd_by(c, 0.0, |&a| a, tau)
 }
 
 /// [`horner_even_odd`] of every component of a polynomial with vector coefficients (the same
 /// operations on each, so the same values as on its components).
 #[inline]
 pub fn horner_even_odd_vector<const N: usize>(c: &[super::State<N>], tau: f64) -> super::State<N> {
+    horner_even_odd_by(c, super::State::<N>::zeros(), |&a| a, tau)
+}
+
+/// The even-and-odd Horner scheme of [`horner_even_odd`] over the coefficients `project(c[k])`,
+/// for scalars, vectors or one component of vectors alike.
+#[inline]
+pub fn horner_even_odd_by<C, T>(c: &[C], zero: T, project: impl Fn(&C) -> T, tau: f64) -> T
+where
+    T: Copy + std::ops::Mul<f64, Output = T> + std::ops::Add<Output = T>,
+{
     let tau2 = tau * tau;
     let pairs = c.chunks_exact(2);
+    // An odd number of coefficients leaves the highest, of even degree, to start with.
     let (mut even, mut odd) = match pairs.remainder() {
-        [top] => (*top, super::State::<N>::zeros()),
-        _ => (super::State::<N>::zeros(), super::State::<N>::zeros()),
+        [top] => (project(top), zero),
+        _ => (zero, zero),
     };
     for pair in pairs.rev() {
-        even = even * tau2 + pair[0];
-        odd = odd * tau2 + pair[1];
+        even = even * tau2 + project(&pair[0]);
+        odd = odd * tau2 + project(&pair[1]);
     }
     even + odd * tau
 }

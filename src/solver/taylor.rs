@@ -92,17 +92,7 @@ pub(super) fn sufficient_order<const N: usize>(
 /// operations.
 #[inline]
 pub(super) fn component<const N: usize>(c: &Coefficients<N>, p: usize, i: usize, tau: f64) -> f64 {
-    let tau2 = tau * tau;
-    let pairs = c[..=p].chunks_exact(2);
-    let (mut even, mut odd) = match pairs.remainder() {
-        [top] => (top[i], 0.0),
-        _ => (0.0, 0.0),
-    };
-    for pair in pairs.rev() {
-        even = even * tau2 + pair[0][i];
-        odd = odd * tau2 + pair[1][i];
-    }
-    even + odd * tau
+    series::horner_even_odd_by(&c[..=p], 0.0, |ck| ck[i], tau)
 }
 
 /// The polynomial at `τ`, every component by even and odd parts as
