@@ -35,9 +35,9 @@ pub enum BypassVerdict<const N: usize> {
     },
 }
 
-/// `Δt* = (2r/a)·v/(1 − r)`.
+/// `Δt* = (2r/a)·v/(1 − r)`, as the two factors of [`bypass_map_raw`]'s step.
 pub fn chatter_time(r: f64, a: f64, v: f64) -> f64 {
-    2.0 * r / a * v / (1.0 - r)
+    (2.0 * r / a) * (v / (1.0 - r))
 }
 
 /// `Q(y, a)` exactly as written in the spec (no component set to zero).
@@ -68,25 +68,22 @@ pub fn decide<const N: usize>(
     if !(v < 0.0 && a_y < 0.0) {
         return BypassVerdict::NotAccumulating;
     }
-    // Q(y, a) = y + (s·f(y) + W)·k with s = 2r/a and k = v/(1 − r): the two divisions that
-    // do not wait for each other, once; the test's difference Q(y, a(y)) − Q(y, a(Q)) is
-    // then (s_y − s_Q)·k·f(y), without the cancellation of subtracting the two states.
-    let k = v / (1.0 - r);
-    let s_y = 2.0 * r / a_y;
-    let mut end_state = y + (f_y * s_y + reset_direction::<N>(r)) * k;
-    end_state[LIFT] = 0.0;
-    end_state[VELOCITY] = 0.0;
+    let end_state = bypass_map(y, f_y, r, a_y);
     let a_q = accel(&end_state);
     // NaN counts as "would leave": the bypass must be sure.
     if a_q.is_nan() || a_q >= 0.0 {
         return BypassVerdict::WouldLeave;
     }
-    let difference = f_y.amax() * ((s_y - 2.0 * r / a_q) * k).abs();
+    // Q(y, a) = y + (s·f(y) + W)·k with s = 2r/a and k = v/(1 − r), so the test's difference
+    // Q(y, a(y)) − Q(y, a(Q)) is (s_y − s_Q)·k·f(y), without the cancellation of subtracting
+    // two states (s_y and k are the map's own divisions, which the compiler shares).
+    let (s_y, s_q, k) = (2.0 * r / a_y, 2.0 * r / a_q, v / (1.0 - r));
+    let difference = f_y.amax() * ((s_y - s_q) * k).abs();
     if difference.is_nan() || difference >= eps {
         return BypassVerdict::NotConverged { difference };
     }
     BypassVerdict::Apply(Bypass {
-        chatter_time: s_y * k,
+        chatter_time: chatter_time(r, a_y, v),
         end_state,
     })
 }
