@@ -186,6 +186,23 @@ impl Settings {
         }
     }
 
+    /// +1 if the interval runs up in the parameter, −1 if down.
+    pub(super) fn sense(&self) -> f64 {
+        (self.to - self.from).signum()
+    }
+
+    /// Why a branch at the parameter `value` stops for the interval: at or past its end, or
+    /// back before its start; `None` inside it.
+    pub(super) fn interval_stop(&self, value: f64) -> Option<Stop> {
+        if (value - self.to) * self.sense() >= 0.0 {
+            Some(Stop::ReachedEnd)
+        } else if (value - self.from) * self.sense() < 0.0 {
+            Some(Stop::LeftInterval)
+        } else {
+            None
+        }
+    }
+
     fn validate(&self) -> Result<(), ContinuationError> {
         let ok = [self.from, self.to, self.step, self.step_min, self.step_max]
             .iter()
@@ -720,8 +737,7 @@ pub fn continue_branch_with(
 ) -> Result<Branch, ContinuationError> {
     settings.validate()?;
     setup.validate()?;
-    let sense = (settings.to - settings.from).signum();
-    let hint = direction.unwrap_or(Vector3::new(0.0, 0.0, sense));
+    let hint = direction.unwrap_or(Vector3::new(0.0, 0.0, settings.sense()));
     let u0 = Vector3::new(start.x[0], start.x[1], setup.value());
     let first = Node {
         tangent: tangent(&start.map, &hint),
@@ -740,8 +756,6 @@ pub fn continue_branch_with(
     let mut warnings = Vec::new();
     let mut node = first;
     let mut h = settings.step;
-    let beyond_end = |p: f64| (p - settings.to) * sense >= 0.0;
-    let before_start = |p: f64| (p - settings.from) * sense < 0.0;
     let stop = loop {
         if points.len() >= settings.max_points {
             break Stop::MaxPoints;
@@ -849,11 +863,8 @@ pub fn continue_branch_with(
             }
             continue;
         }
-        if beyond_end(node.u[2]) {
-            break Stop::ReachedEnd;
-        }
-        if before_start(node.u[2]) {
-            break Stop::LeftInterval;
+        if let Some(stop) = settings.interval_stop(node.u[2]) {
+            break stop;
         }
     };
     Ok(Branch {

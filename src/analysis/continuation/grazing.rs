@@ -377,13 +377,12 @@ pub fn continue_through_grazings(
     settings: &Settings,
 ) -> Result<ItineraryBranch, ContinuationError> {
     setup.validate()?;
-    let sense = (settings.to - settings.from).signum();
     let mut tracker = Tracker {
         setup,
         settings,
         evaluations: 0,
     };
-    let hint = Vector4::new(0.0, 0.0, 0.0, sense);
+    let hint = Vector4::new(0.0, 0.0, 0.0, settings.sense());
     let u0 = Vector4::new(x0[0], x0[1], 0.0, setup.value());
     let mut node = tracker.correct(&Feature::PLAIN, &u0, &hint)?;
     node.tangent = tangent(&node.value, &hint);
@@ -396,8 +395,6 @@ pub fn continue_through_grazings(
     let mut crossings = Vec::new();
     let mut warnings = Vec::new();
     let mut h = settings.step;
-    let beyond_end = |p: f64| (p - settings.to) * sense >= 0.0;
-    let before_start = |p: f64| (p - settings.from) * sense < 0.0;
     let mut refeatured_at = usize::MAX;
     let mut replained_at = usize::MAX;
     let mut held_at = usize::MAX;
@@ -660,11 +657,8 @@ pub fn continue_through_grazings(
             }
             continue;
         }
-        if beyond_end(node.u[3]) {
-            break Stop::ReachedEnd;
-        }
-        if before_start(node.u[3]) {
-            break Stop::LeftInterval;
+        if let Some(stop) = settings.interval_stop(node.u[3]) {
+            break stop;
         }
     };
     Ok(ItineraryBranch {
