@@ -203,6 +203,27 @@ impl Settings {
         }
     }
 
+    /// Why a corrected step is refused for its direction, if it is: it went backwards along
+    /// the last tangent (`advance`, the step's component along it, not positive), or the new
+    /// tangent turned from it more sharply than `min_turn_cosine` allows (where
+    /// `sharp_turns_refused`).
+    pub(super) fn refused_turn(
+        &self,
+        advance: f64,
+        cosine: f64,
+        sharp_turns_refused: bool,
+    ) -> Option<String> {
+        if advance <= 0.0 {
+            Some("the corrector went backwards along the branch".to_owned())
+        } else if cosine < self.min_turn_cosine && sharp_turns_refused {
+            Some(format!(
+                "the tangent turned too sharply (cosine {cosine:.3})"
+            ))
+        } else {
+            None
+        }
+    }
+
     fn validate(&self) -> Result<(), ContinuationError> {
         let ok = [self.from, self.to, self.step, self.step_min, self.step_max]
             .iter()
@@ -767,12 +788,10 @@ pub fn continue_branch_with(
                 Ok((u, map, iterations)) => {
                     let t = tangent(&map, &node.tangent);
                     let cosine = t.dot(&node.tangent);
-                    if (u - node.u).dot(&node.tangent) <= 0.0 {
-                        Some("the corrector went backwards along the branch".to_owned())
-                    } else if cosine < settings.min_turn_cosine {
-                        Some(format!(
-                            "the tangent turned too sharply (cosine {cosine:.3})"
-                        ))
+                    if let Some(reason) =
+                        settings.refused_turn((u - node.u).dot(&node.tangent), cosine, true)
+                    {
+                        Some(reason)
                     } else {
                         let next = Node {
                             u,

@@ -409,12 +409,12 @@ pub fn continue_through_grazings(
             Err(e) => Some(e.to_string()),
             Ok(next) => {
                 let cosine = next.tangent.dot(&node.tangent);
-                if (next.u - node.u).dot(&node.tangent) <= 0.0 {
-                    Some("the corrector went backwards along the branch".to_owned())
-                } else if cosine < settings.min_turn_cosine && h > CORNER_STEP * settings.step_max {
-                    Some(format!(
-                        "the tangent turned too sharply (cosine {cosine:.3})"
-                    ))
+                // A sharp turn passes once the step is short: a corner (CORNER_STEP, warned of).
+                let advance = (next.u - node.u).dot(&node.tangent);
+                if let Some(reason) =
+                    settings.refused_turn(advance, cosine, h > CORNER_STEP * settings.step_max)
+                {
+                    Some(reason)
                 } else if next.value.complete_chatters != node.value.complete_chatters {
                     break Stop::Failed {
                         reason: format!(
