@@ -267,6 +267,13 @@ fn the_border_of_the_continuation_equals_valve_border() {
     );
 }
 
+/// How far one return of the map carries the branch's last point from itself.
+fn last_point_residual(s: &MapSetup, b: &Branch) -> f64 {
+    let last = b.points.last().unwrap();
+    let x = Vector2::new(last.lift, last.velocity);
+    (s.at(last.value).eval(&x).unwrap().point - x).amax()
+}
+
 #[test]
 fn a_branch_that_cannot_go_on_says_why_and_keeps_its_last_point() {
     // Beyond q ≈ 0.02011 the orbit's slowest impact grazes (speed 1e-9): the map has a
@@ -276,12 +283,7 @@ fn a_branch_that_cannot_go_on_says_why_and_keeps_its_last_point() {
         panic!("expected a failure, got {:?}", b.stop);
     };
     assert!(reason.contains("lost the branch"), "{reason}");
-    let last = b.points.last().unwrap();
-    let value = s
-        .at(last.value)
-        .eval(&Vector2::new(last.lift, last.velocity))
-        .unwrap();
-    let residual = (value.point - Vector2::new(last.lift, last.velocity)).amax();
+    let residual = last_point_residual(&s, &b);
     assert!(
         residual < 1e-10,
         "the last point kept is a fixed point: {residual:e}"
@@ -308,13 +310,9 @@ fn a_plain_branch_that_jumps_across_a_grazing_says_so_and_keeps_its_last_point()
         "{kinds:?}"
     );
     // No point across it: the last point is a fixed point with the impacts before the grazing.
-    let last = b.points.last().unwrap();
-    let value = s
-        .at(last.value)
-        .eval(&Vector2::new(last.lift, last.velocity))
-        .unwrap();
-    let residual = (value.point - Vector2::new(last.lift, last.velocity)).amax();
+    let residual = last_point_residual(&s, &b);
     assert!(residual < 1e-10, "{residual:e}");
+    let last = b.points.last().unwrap();
     let g = b.special.last().unwrap();
     assert_eq!(last.impacts, g.point.impacts);
     assert!(last.value <= g.bracket[0].min(g.bracket[1]));
