@@ -113,41 +113,45 @@ def test_the_engines_conserve_volume_in_the_quarter_wave_circuit(tmp_path):
         assert vented[-1] > 1e-5 and np.abs(error).max() <= 1e-12 * vented[-1]
 
 
-def test_a_missing_connection_is_refused_and_nothing_is_written(tmp_path):
-    src = SYSTEMS / "QuarterWave.ssp"
-    spoiled = tmp_path / "spoiled.ssp"
-    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(spoiled, "w") as zout:
-        for item in zin.infolist():
-            data = zin.read(item)
-            if item.filename == "SystemStructure.ssd":
-                text = data.decode()
-                start = text.index('<ssd:Connection startElement="line" startConnector="c2"')
-                end = text.index("/>", start) + 2
-                data = (text[:start] + text[end:]).encode()
-            zout.writestr(item, data)
-    for engine in ("libcosim", "fmpy"):
-        out = tmp_path / f"{engine}.csv"
-        r = run(spoiled, engine, out)
-        assert r.returncode == 2 and "input valve.wave is not connected" in r.stderr, r.stderr
-        assert not out.exists()
-
-
-def test_a_connection_between_different_types_is_refused_and_nothing_is_written(tmp_path):
-    # The valve's Integer counter fed to the line's Real pressure input.
+def spoiled_copy(tmp_path, edit):
+    """QuarterWave.ssp with its SystemStructure.ssd passed through `edit` (text to text)."""
     spoiled = tmp_path / "spoiled.ssp"
     with zipfile.ZipFile(SYSTEMS / "QuarterWave.ssp") as zin, zipfile.ZipFile(spoiled, "w") as zout:
         for item in zin.infolist():
             data = zin.read(item)
             if item.filename == "SystemStructure.ssd":
-                old = 'startElement="valve" startConnector="mean_pressure"'
-                assert old in data.decode()
-                data = data.decode().replace(old, 'startElement="valve" startConnector="impact_count"').encode()
+                data = edit(data.decode()).encode()
             zout.writestr(item, data)
+    return spoiled
+
+
+def assert_both_engines_refuse(ssp, tmp_path, message):
     for engine in ("libcosim", "fmpy"):
         out = tmp_path / f"{engine}.csv"
-        r = run(spoiled, engine, out)
-        assert r.returncode == 2 and "valve.impact_count → line.p2 joins different types" in r.stderr, r.stderr
+        r = run(ssp, engine, out)
+        assert r.returncode == 2 and message in r.stderr, r.stderr
         assert not out.exists()
+
+
+def test_a_missing_connection_is_refused_and_nothing_is_written(tmp_path):
+    def drop_connection(text):
+        start = text.index('<ssd:Connection startElement="line" startConnector="c2"')
+        end = text.index("/>", start) + 2
+        return text[:start] + text[end:]
+
+    spoiled = spoiled_copy(tmp_path, drop_connection)
+    assert_both_engines_refuse(spoiled, tmp_path, "input valve.wave is not connected")
+
+
+def test_a_connection_between_different_types_is_refused_and_nothing_is_written(tmp_path):
+    # The valve's Integer counter fed to the line's Real pressure input.
+    def integer_to_real(text):
+        old = 'startElement="valve" startConnector="mean_pressure"'
+        assert old in text
+        return text.replace(old, 'startElement="valve" startConnector="impact_count"')
+
+    spoiled = spoiled_copy(tmp_path, integer_to_real)
+    assert_both_engines_refuse(spoiled, tmp_path, "valve.impact_count → line.p2 joins different types")
 
 
 @pytest.mark.parametrize("extra,message", [
