@@ -369,6 +369,34 @@ pub struct ItineraryBranch {
     pub tests: Vec<f64>,
 }
 
+/// [`ItineraryBranch`]'s labels of the points, kept beside `Branch::points` as the branch grows.
+struct Labels {
+    features: Vec<Feature>,
+    taus: Vec<f64>,
+    tests: Vec<f64>,
+}
+
+impl Labels {
+    /// The labels of a new point: `node`'s itinerary and test, and `tau`.
+    fn push(&mut self, node: &Node, tau: f64) {
+        self.features.push(node.feature);
+        self.taus.push(tau);
+        self.tests.push(node.value.test);
+    }
+
+    /// The last point's labels taken from `node` (the point keeps its place; its itinerary is
+    /// `node`'s).
+    fn relabel_last(&mut self, node: &Node, tau: f64) {
+        if let (Some(f), Some(t), Some(g)) = (
+            self.features.last_mut(),
+            self.taus.last_mut(),
+            self.tests.last_mut(),
+        ) {
+            (*f, *t, *g) = (node.feature, tau, node.value.test);
+        }
+    }
+}
+
 /// Continues the periodic orbit at `x0` of `setup` (a fixed point of the plain map) across the
 /// grazings on its way, towards `settings.to`.
 pub fn continue_through_grazings(
@@ -388,9 +416,12 @@ pub fn continue_through_grazings(
     node.tangent = tangent(&node.value, &hint);
     let parameter = setup.param.name();
     let mut points = vec![point_of(&node, 0, 0.0)];
-    let mut features = vec![node.feature];
-    let mut taus = vec![node.u[2]];
-    let mut tests = vec![node.value.test];
+    let mut labels = Labels {
+        features: Vec::new(),
+        taus: Vec::new(),
+        tests: Vec::new(),
+    };
+    labels.push(&node, node.u[2]);
     let mut special = Vec::new();
     let mut crossings = Vec::new();
     let mut warnings = Vec::new();
@@ -465,13 +496,7 @@ pub fn continue_through_grazings(
                                 tangent: tangent(&n.value, &t),
                                 ..n
                             };
-                            // The point keeps its place; its itinerary is the new one.
-                            if let (Some(f), Some(t), Some(g)) =
-                                (features.last_mut(), taus.last_mut(), tests.last_mut())
-                            {
-                                (*f, *t, *g) =
-                                    (node.feature, node.u[2] / TAU_WEIGHT, node.value.test);
-                            }
+                            labels.relabel_last(&node, node.u[2] / TAU_WEIGHT);
                             continue;
                         }
                         Err(e) => Some(format!("cannot leave the skipped flight: {e}")),
@@ -484,13 +509,7 @@ pub fn continue_through_grazings(
                         match tracker.refeature(&node, &next) {
                             Ok(n) => {
                                 node = n;
-                                // The point keeps its place; its itinerary is the new one.
-                                if let (Some(f), Some(t), Some(g)) =
-                                    (features.last_mut(), taus.last_mut(), tests.last_mut())
-                                {
-                                    (*f, *t, *g) =
-                                        (node.feature, node.u[2] / TAU_WEIGHT, node.value.test);
-                                }
+                                labels.relabel_last(&node, node.u[2] / TAU_WEIGHT);
                                 continue;
                             }
                             Err(e) => Some(format!("cannot hold the changing impact: {e}")),
@@ -513,14 +532,10 @@ pub fn continue_through_grazings(
                             });
                             crossings.push(crossing);
                             points.push(point_of(&g, index + 1, h));
-                            features.push(g.feature);
-                            taus.push(g.u[2] / TAU_WEIGHT);
-                            tests.push(g.value.test);
+                            labels.push(&g, g.u[2] / TAU_WEIGHT);
                             // The first point on the new itinerary.
                             points.push(point_of(&after, index + 2, after_step));
-                            features.push(after.feature);
-                            taus.push(after.u[2] / TAU_WEIGHT);
-                            tests.push(after.value.test);
+                            labels.push(&after, after.u[2] / TAU_WEIGHT);
                             node = after;
                             h = settings.step.min(h);
                             None
@@ -565,11 +580,7 @@ pub fn continue_through_grazings(
                                 tangent: tangent(&n.value, &along),
                                 ..n
                             };
-                            if let (Some(f), Some(t), Some(g)) =
-                                (features.last_mut(), taus.last_mut(), tests.last_mut())
-                            {
-                                (*f, *t, *g) = (node.feature, 0.0, node.value.test);
-                            }
+                            labels.relabel_last(&node, 0.0);
                             warnings.push(format!(
                                 "after point {index} ({parameter} = {:.12}) {why}: the branch \
                                  goes on on the plain map from point {index}",
@@ -613,9 +624,7 @@ pub fn continue_through_grazings(
                         ));
                     }
                     points.push(point_of(&next, index + 1, h));
-                    features.push(next.feature);
-                    taus.push(next.u[2] / TAU_WEIGHT);
-                    tests.push(next.value.test);
+                    labels.push(&next, next.u[2] / TAU_WEIGHT);
                     if next.iterations <= 3 {
                         h = (h * 1.5).min(settings.step_max);
                     }
@@ -637,11 +646,7 @@ pub fn continue_through_grazings(
                         node.u[3], node.value.min_impact_speed
                     ));
                     node = n;
-                    if let (Some(f), Some(t), Some(g)) =
-                        (features.last_mut(), taus.last_mut(), tests.last_mut())
-                    {
-                        (*f, *t, *g) = (node.feature, node.u[2] / TAU_WEIGHT, node.value.test);
-                    }
+                    labels.relabel_last(&node, node.u[2] / TAU_WEIGHT);
                     h = settings.step;
                     continue;
                 }
@@ -672,9 +677,9 @@ pub fn continue_through_grazings(
             evaluations: tracker.evaluations,
         },
         crossings,
-        features,
-        taus,
-        tests,
+        features: labels.features,
+        taus: labels.taus,
+        tests: labels.tests,
     })
 }
 
