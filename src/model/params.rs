@@ -11,6 +11,24 @@ pub struct DomainError {
     pub domain: &'static str,
 }
 
+impl DomainError {
+    /// Refuses the first value that is not finite, naming it `name` in `domain`.
+    pub fn require_finite<'a>(
+        values: impl IntoIterator<Item = &'a f64>,
+        name: &'static str,
+        domain: &'static str,
+    ) -> Result<(), DomainError> {
+        match values.into_iter().find(|v| !v.is_finite()) {
+            Some(&value) => Err(DomainError {
+                name,
+                value,
+                domain,
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
 /// Dimensionless valve parameters, defaults as in the spec.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ValveParams {

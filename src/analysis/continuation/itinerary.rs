@@ -153,14 +153,7 @@ impl HybridModel<DIM> for SeatIgnored {
         *s
     }
     fn check_state(&self, s: &Extended) -> Result<(), DomainError> {
-        match s.iter().find(|v| !v.is_finite()) {
-            Some(&value) => Err(DomainError {
-                name: "state of a virtual flight",
-                value,
-                domain: "finite",
-            }),
-            None => Ok(()),
-        }
+        DomainError::require_finite(s.iter(), "state of a virtual flight", "finite")
     }
 }
 

@@ -217,14 +217,11 @@ impl HybridModel<DIM> for LinearisedValve {
     fn check_state(&self, s: &Extended) -> Result<(), DomainError> {
         let (y, m) = split(s);
         self.valve.check_state(&y)?;
-        match m.iter().find(|v| !v.is_finite()) {
-            Some(&value) => Err(DomainError {
-                name: "sensitivity",
-                value,
-                domain: "finite (a grazing impact makes it infinite)",
-            }),
-            None => Ok(()),
-        }
+        DomainError::require_finite(
+            m.iter(),
+            "sensitivity",
+            "finite (a grazing impact makes it infinite)",
+        )
     }
 }
 
