@@ -337,6 +337,7 @@ pub fn regimes_from(columns: &Bound<'_, PyDict>, n: usize) -> PyResult<Vec<Regim
                 kind,
                 period: (p > 0).then_some(p),
                 impacts: u64::from_le_bytes(impacts[i]),
+                stop_impacts: 0,
                 distinct_points: u32::from_le_bytes(distinct[i]) as usize,
                 error: errors[i].clone(),
             })

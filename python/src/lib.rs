@@ -524,6 +524,7 @@ impl RegimePlane for Cancellable<'_> {
                 kind: RegimeKind::Unresolved,
                 period: None,
                 impacts: 0,
+                stop_impacts: 0,
                 distinct_points: 0,
                 error: None,
             }

@@ -6,8 +6,10 @@
 //! tasks on a cluster from the Python package — gives the same map bit for bit.
 //!
 //! The plane is a trait so that other parameter spaces can be mapped by the same machinery:
-//! the dimensionless valve ([`ValvePlane`]) today; an SI valve (flow × set pressure) implements
-//! [`RegimePlane`] for its own parameters.
+//! the dimensionless valve ([`ValvePlane`]), and an SI volume + valve over pump flow and set
+//! pressure ([`SiPlane`], the plane of the Bazsó–Hős 2013 experiments), each of whose points is
+//! mapped by the exact scaling of `hydraulics.md` §2 onto the dimensionless model (its shape
+//! included) and classified there.
 
 use rayon::prelude::*;
 
@@ -16,8 +18,10 @@ use super::border::find_border;
 use super::family::linspace;
 use super::plot::{CategoryMap, Series, Style};
 use super::poincare::AnalysisError;
-use super::regime::{Regime, RegimeKind, RegimeOptions, classify};
-use crate::model::ValveParams;
+use super::regime::{Regime, RegimeKind, RegimeOptions, classify, classify_valve};
+use crate::hydraulics::scaling::{ScalingError, to_dimensionless_valve};
+use crate::hydraulics::si_params::{SiError, VolumeValve};
+use crate::model::{ReliefValve, ValveParams};
 use crate::sim::SimOptions;
 
 /// Maps larger than this many points are refused unless forced: on one machine they take hours.
@@ -161,6 +165,125 @@ impl RegimePlane for ValvePlane {
 
     fn classify(&self, x: f64, y: f64) -> Regime {
         classify(&self.params(x, y), &self.options, &self.regime)
+    }
+}
+
+/// An axis of the SI plane: a quantity of the volume + valve in SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SiAxis {
+    /// The pump flow Q into the valve's volume (m³/s).
+    Flow,
+    /// The set pressure p_set = k·x0/A (Pa); the spring's precompression follows from it.
+    SetPressure,
+}
+
+impl SiAxis {
+    pub const ALL: [SiAxis; 2] = [SiAxis::Flow, SiAxis::SetPressure];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SiAxis::Flow => "flow",
+            SiAxis::SetPressure => "set_pressure",
+        }
+    }
+
+    pub fn unit(self) -> &'static str {
+        match self {
+            SiAxis::Flow => "m3/s",
+            SiAxis::SetPressure => "Pa",
+        }
+    }
+
+    /// An axis label for people, with the unit.
+    pub fn label(self) -> &'static str {
+        match self {
+            SiAxis::Flow => "pump flow Q (m³/s)",
+            SiAxis::SetPressure => "set pressure p_set (Pa)",
+        }
+    }
+
+    pub fn named(name: &str) -> Option<SiAxis> {
+        Self::ALL.into_iter().find(|a| a.name() == name)
+    }
+}
+
+/// An SI volume + valve (`hydraulics.md` §1, its shape of §6 included) with two of its
+/// quantities on the axes, the others (and the pump flow, when it is no axis) from `base`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SiPlane {
+    pub base: VolumeValve,
+    /// The pump flow (m³/s) when flow is not an axis.
+    pub pump_flow: f64,
+    pub x: SiAxis,
+    pub y: SiAxis,
+    pub options: SimOptions,
+    pub regime: RegimeOptions,
+}
+
+/// Why a point of the SI plane has no dimensionless image.
+fn si_refusal(e: ScalingError) -> AnalysisError {
+    AnalysisError::Invalid(e.to_string())
+}
+
+impl SiPlane {
+    /// The SI volume + valve and pump flow (m³/s) of point `(x, y)`.
+    pub fn point(&self, x: f64, y: f64) -> (VolumeValve, f64) {
+        let (mut vv, mut flow) = (self.base, self.pump_flow);
+        for (axis, v) in [(self.x, x), (self.y, y)] {
+            match axis {
+                SiAxis::Flow => flow = v,
+                SiAxis::SetPressure => vv.valve.set_pressure = v,
+            }
+        }
+        (vv, flow)
+    }
+
+    /// The dimensionless valve of point `(x, y)` by the exact scaling (convention
+    /// `x_ref = x0/10`), refused with the SI quantity's name, value and unit. A flow that is not
+    /// positive never opens the valve: refused too.
+    pub fn valve(&self, x: f64, y: f64) -> Result<ReliefValve, AnalysisError> {
+        let (vv, flow) = self.point(x, y);
+        if flow.is_nan() || flow <= 0.0 {
+            return Err(si_refusal(
+                SiError {
+                    name: "flow",
+                    value: flow,
+                    unit: "m3/s",
+                    domain: "flow > 0 m3/s (without flow the valve never opens)",
+                }
+                .into(),
+            ));
+        }
+        let (valve, _) = to_dimensionless_valve(&vv, flow).map_err(si_refusal)?;
+        valve.params.check_scale()?;
+        Ok(valve)
+    }
+}
+
+impl RegimePlane for SiPlane {
+    fn check(&self, x: f64, y: f64) -> Result<(), AnalysisError> {
+        if self.x == self.y {
+            return Err(AnalysisError::Invalid(format!(
+                "both axes are {}: a map needs two different quantities",
+                self.x.name()
+            )));
+        }
+        self.regime.validate()?;
+        self.valve(x, y).map(|_| ())
+    }
+
+    fn classify(&self, x: f64, y: f64) -> Regime {
+        match self.valve(x, y) {
+            Ok(valve) => classify_valve(&valve, &self.options, &self.regime),
+            Err(e) => Regime {
+                kind: RegimeKind::Unresolved,
+                period: None,
+                impacts: 0,
+                stop_impacts: 0,
+                distinct_points: 0,
+                error: Some(e.to_string()),
+            },
+        }
     }
 }
 
@@ -320,15 +443,58 @@ pub fn to_csv(grid: &Grid, regimes: &[Regime]) -> String {
     csv
 }
 
+/// The CSV of an SI map, one row per point in grid order: the columns of [`to_csv`] with the
+/// axes in SI units (flow m³/s, set_pressure Pa), the stop's impacts after the seat's, and the
+/// point's dimensionless image (κ, δ, β, q and the stop y1_max, empty without one):
+/// `ix,iy,X,Y,regime,code,period,impacts,stop_impacts,distinct_points,kappa,delta,beta,q,y1_max,error`.
+pub fn to_csv_si(plane: &SiPlane, grid: &Grid, regimes: &[Regime]) -> String {
+    let (xs, ys) = (grid.x.values(), grid.y.values());
+    let mut csv = format!(
+        "ix,iy,{},{},regime,code,period,impacts,stop_impacts,distinct_points,\
+         kappa,delta,beta,q,y1_max,error\n",
+        grid.x.name, grid.y.name
+    );
+    for (i, r) in regimes.iter().enumerate() {
+        let (ix, iy) = (i % grid.x.n, i / grid.x.n);
+        let groups = match plane.valve(xs[ix], ys[iy]) {
+            Ok(v) => {
+                let p = v.params;
+                let stop = v.shape();
+                let y1_max = if stop.has_stop() {
+                    stop.max_lift.to_string()
+                } else {
+                    String::new()
+                };
+                format!("{},{},{},{},{y1_max}", p.kappa, p.delta, p.beta, p.q)
+            }
+            Err(_) => ",,,,".into(),
+        };
+        csv.push_str(&format!(
+            "{ix},{iy},{},{},{},{},{},{},{},{},{groups},{}\n",
+            xs[ix],
+            ys[iy],
+            r.kind.name(),
+            r.kind.code(),
+            r.period.unwrap_or(0),
+            r.impacts,
+            r.stop_impacts,
+            r.distinct_points,
+            r.error.as_deref().unwrap_or("").replace([',', '\n'], ";")
+        ));
+    }
+    csv
+}
+
 /// Fill colours of the kinds, in the order of [`RegimeKind::ALL`] (light/dark pairs: chatter
-/// blue, other impacting red, no impacts green; unresolved grey).
-pub const COLOURS: [(u8, u8, u8); 6] = [
+/// blue, other impacting red, no impacts green; unresolved grey; resting on the stop orange).
+pub const COLOURS: [(u8, u8, u8); 7] = [
     (178, 223, 138),
     (31, 120, 180),
     (166, 206, 227),
     (227, 26, 28),
     (51, 160, 44),
     (200, 200, 200),
+    (255, 127, 0),
 ];
 
 /// The figure of a map, with a curve (say the border orbit) drawn over it.
@@ -353,5 +519,18 @@ pub fn figure(
             .map(|(label, points)| Series::new(Style::Line, points).labelled(label))
             .into_iter()
             .collect(),
+    }
+}
+
+/// The figure of an SI map: [`figure`] with the axes labelled in SI units.
+pub fn figure_si(plane: &SiPlane, grid: &Grid, regimes: &[Regime]) -> CategoryMap {
+    CategoryMap {
+        title: format!(
+            "Regimes from release (SI valve), {} × {} points",
+            grid.x.n, grid.y.n
+        ),
+        x_label: plane.x.label().into(),
+        y_label: plane.y.label().into(),
+        ..figure(grid, regimes, None)
     }
 }
