@@ -9,6 +9,8 @@
 //! volume as a line end or with a flow port ([`volume`]), the linearised valve + line and the
 //! quarter-wave instability ([`stability`]), and the components coupled in one process with a
 //! co-simulation master's exchange ([`circuit`]).
+//!
+//! The parameter files in SI: the valve's ([`valve_file`]) and the pipe's ([`pipe_file`]).
 
 pub mod cavitation;
 pub mod circuit;
@@ -18,12 +20,14 @@ pub mod laminar_line;
 pub mod line;
 pub mod moc_line;
 pub mod pipe;
+pub mod pipe_file;
 pub mod pipe_impedance;
 pub mod ports;
 pub mod scaling;
 pub mod si_params;
 pub mod stability;
 pub mod tank;
+pub mod valve_file;
 pub mod volume;
 
 pub use ports::{Inlet, PortValve, VENTED, VentingValve, tlm_pressure};
