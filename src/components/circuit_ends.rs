@@ -6,6 +6,10 @@
 use crate::fmi::model_interface::{FmiModel, Kind, ModelError};
 use crate::hydraulics::circuit::{LineCircuit, PressureDriven as PressureDrivenEnd, VolumeCircuit};
 use crate::hydraulics::line::{EndError, Line, LineParams, Port, TlmEnd};
+use crate::hydraulics::moc_line::MocLine;
+use crate::hydraulics::pipe::TlmLine;
+use crate::hydraulics::pipe_file::PipeSpec;
+use crate::hydraulics::si_params::SiShape;
 use crate::hydraulics::stability::{LineImpedance, LinearValve, QuarterWave};
 use crate::hydraulics::tank::Tank;
 use crate::hydraulics::volume::{PumpedVolume, VolumeParams};
@@ -179,6 +183,76 @@ pub fn quarter_wave(
     let tank = Tank::new(tank_pressure).map_err(|e| e.to_string())?;
     let circuit = LineCircuit::new(tank, line, end, params.delay() / steps_per_delay)
         .map_err(|e| e.to_string())?;
+    Ok((circuit, linear))
+}
+
+/// The quarter-wave circuit with the user's valve and pipe (`valve circuit --params --pipe`):
+/// tank → method-of-characteristics line ([`MocLine`], the pipe's friction, reaches and
+/// cavitation) → TLM valve, communication step T/`steps_per_delay` (a whole multiple of the
+/// reaches, [`PipeSpec::check_steps_per_delay`]). The linearisation returned carries the pipe's
+/// friction ([`PipeSpec::pipe_friction`], `None` for a lossless pipe). With `kick` the run starts
+/// at its operating point: the valve open at the equilibrium behind the line's mean friction
+/// drop ([`QuarterWave::operating`]), the line in the steady flow of that equilibrium with its
+/// friction profile, the lift disturbed by the relative `kick`; with `None`, from rest (valve
+/// shut, line at the tank pressure). The valve and the pipe must carry one fluid (the same
+/// density); a shaped valve (hydraulics.md §6) is refused until the valve FMU's parameters reach
+/// the circuit ([`set_valve`] sets the thesis valve's only).
+pub fn quarter_wave_pipe(
+    valve: &PoppetValve,
+    pipe: &PipeSpec,
+    tank_pressure: f64,
+    steps_per_delay: f64,
+    kick: Option<f64>,
+) -> Result<(LineCircuit<Tank, TlmValve, MocLine>, QuarterWave), String> {
+    valve.validate().map_err(|e| e.to_string())?;
+    pipe.validate().map_err(|e| e.to_string())?;
+    if valve.shape != SiShape::THESIS {
+        return Err(
+            "the valve file gives a real valve's shape (max_lift, stop_restitution, \
+             area_coefficients, area_cap or discharge_coefficients), which the circuit's valve \
+             cannot take yet: refused rather than run as the thesis valve"
+                .into(),
+        );
+    }
+    if (valve.density - pipe.density).abs() > 1e-12 * pipe.density {
+        return Err(format!(
+            "the valve's density = {} kg/m3 and the pipe's density = {} kg/m3 differ: the \
+             circuit carries one fluid",
+            valve.density, pipe.density
+        ));
+    }
+    pipe.check_steps_per_delay(steps_per_delay)
+        .map_err(|e| e.to_string())?;
+    let params = pipe.moc_params();
+    let lossless = QuarterWave::new(
+        LinearValve::from(valve),
+        pipe.line_impedance(),
+        tank_pressure,
+    )
+    .map_err(|e| e.to_string())?;
+    let linear = match pipe.pipe_friction(true) {
+        Some(friction) => lossless.with_friction(friction),
+        None => lossless,
+    };
+    let (flow, lift) = match kick {
+        Some(kick) => {
+            let eq = linear.operating(pipe.length);
+            (eq.flow, eq.lift * (1.0 + kick))
+        }
+        None => (0.0, 0.0),
+    };
+    let line = MocLine::new(params, tank_pressure, flow).map_err(|e| e.to_string())?;
+    let [_, c2] = line.wave_variables();
+    let end = TlmValve::new(
+        valve,
+        lift,
+        0.0,
+        [(SiVar::Wave, c2), (SiVar::Impedance, line.impedance())],
+    )
+    .map_err(|e| e.0)?;
+    let tank = Tank::new(tank_pressure).map_err(|e| e.to_string())?;
+    let step = params.line.delay() / steps_per_delay;
+    let circuit = LineCircuit::new(tank, line, end, step).map_err(|e| e.to_string())?;
     Ok((circuit, linear))
 }
 

@@ -10,29 +10,48 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use relief_valve::analysis::plot::{Panel, Series, Style, render_svg};
 use relief_valve::components::circuit_ends::{
-    THESIS_SPLIT_STEP, ValveEnd, quarter_wave, thesis_split,
+    THESIS_SPLIT_STEP, TlmValve, ValveEnd, quarter_wave, quarter_wave_pipe, thesis_split,
 };
 use relief_valve::components::relief_valve_port::{PortFmu, PressureDriven, Tlm};
 use relief_valve::components::si_variables::SiVar;
 use relief_valve::fmi::model_interface::FmiModel;
 use relief_valve::fmi::variables::{VarType, Variable};
+use relief_valve::hydraulics::PoppetValve;
+use relief_valve::hydraulics::cavitation::Cavitation;
+use relief_valve::hydraulics::circuit::LineCircuit;
 use relief_valve::hydraulics::friction::{FrictionModel, FrictionParams};
 use relief_valve::hydraulics::line::LineParams;
+use relief_valve::hydraulics::pipe::TlmLine;
+use relief_valve::hydraulics::pipe_file::{CavitationModel, PipeSpec};
 use relief_valve::hydraulics::pipe_impedance::{LineModel, PipeFriction};
 use relief_valve::hydraulics::stability::QuarterWave;
+use relief_valve::hydraulics::tank::Tank;
 
 use relief_valve::limits::{MAX_ROWS, readable};
 
-use crate::common::{CliError, CliResult, OutputFile, finite, write_text};
+use crate::common::{CliError, CliResult, OutputFile, SiFile, finite};
 
 #[derive(Args, Debug)]
 pub struct CircuitArgs {
-    /// Line length L (m); the line is otherwise 20 mm water pipe, a = 1250 m/s.
-    #[arg(value_parser = crate::common::number, allow_negative_numbers = true, long, default_value_t = 2.25)]
-    pub length: f64,
-    /// Tank pressure (Pa, gauge); the valve (hydraulics.md §2) is set at 5 bar.
-    #[arg(value_parser = crate::common::number, allow_negative_numbers = true, long, default_value_t = 6e5)]
-    pub tank_pressure: f64,
+    /// Line length L (m) [default: 2.25, or the --pipe file's length]; the built-in line is
+    /// 20 mm water pipe, a = 1250 m/s.
+    #[arg(value_parser = crate::common::number, allow_negative_numbers = true, long)]
+    pub length: Option<f64>,
+    /// Tank pressure (Pa, gauge) [default: 1.2 × the valve's set pressure, 6 bar for the
+    /// built-in valve of hydraulics.md §2, set at 5 bar].
+    #[arg(value_parser = crate::common::number, allow_negative_numbers = true, long)]
+    pub tank_pressure: Option<f64>,
+    /// The valve from an SI valve file (TOML, or JSON when the name ends in .json; the keys of
+    /// examples/valve-si.toml) instead of the built-in worked example; its volume and pump flow
+    /// play no part here.
+    #[arg(long, value_name = "VALVE.toml")]
+    pub params: Option<PathBuf>,
+    /// The line from a pipe file (TOML, or JSON when the name ends in .json; the keys of
+    /// examples/pipe-steel-20mm.toml: length, inner diameter, fluid, friction, reaches,
+    /// cavitation, wave speed or wall) instead of the built-in lossless line: a line by the
+    /// method of characteristics, whose reaches must divide --steps-per-delay.
+    #[arg(long, value_name = "PIPE.toml", conflicts_with_all = ["friction", "viscosity", "roughness"])]
+    pub pipe: Option<PathBuf>,
     /// Communication steps per line delay T = L/a (at least 2).
     #[arg(value_parser = crate::common::number, allow_negative_numbers = true, long, default_value_t = 16.0)]
     pub steps_per_delay: f64,
@@ -60,7 +79,8 @@ pub struct CircuitArgs {
     pub stability: bool,
     /// The line's friction in --stability's second result (the first is always lossless):
     /// steady (Darcy–Weisbach linearised about the mean flow), unsteady (plus Zielke's
-    /// frequency-dependent term), laminar (the exact laminar line), none (lossless only).
+    /// frequency-dependent term), laminar (the exact laminar line), none (lossless only). Not
+    /// with --pipe, whose file gives the friction.
     #[arg(long, value_enum, default_value_t = Friction::Steady)]
     pub friction: Friction,
     /// Kinematic viscosity of the fluid with --friction (m²/s); water at 20 °C.
@@ -73,7 +93,7 @@ pub struct CircuitArgs {
     /// pressure-driven valve, from the release state); columns
     /// time,volume_pressure,valve_flow,lift, then the valve's mode, counters and event times.
     #[arg(long, conflicts_with_all = ["length", "tank_pressure", "steps_per_delay", "kick",
-        "from_rest", "svg", "stability"])]
+        "from_rest", "svg", "stability", "params", "pipe"])]
     pub thesis_split: bool,
     /// The communication step of --thesis-split (s).
     #[arg(value_parser = crate::common::number, allow_negative_numbers = true, long, default_value_t = THESIS_SPLIT_STEP, requires = "thesis_split")]
@@ -154,11 +174,78 @@ fn check_rows(t_end: f64, step: f64, flags: &str) -> CliResult {
     Ok(())
 }
 
+/// The built-in line's length (m) without `--length` or `--pipe`.
+const DEFAULT_LENGTH: f64 = 2.25;
+
+/// The tank pressure without `--tank-pressure`, as a multiple of the valve's set pressure:
+/// the worked example's 6 bar for a valve set at 5 bar.
+const TANK_OVER_SET: f64 = 1.2;
+
+/// Most reach updates of a run (steps × reaches): a pipe of 1e5 reaches over 1e7 steps would
+/// run for hours.
+const MAX_REACH_UPDATES: f64 = 1e10;
+
+/// The valve and pipe of the run, from their files when given.
+struct Parts {
+    valve: PoppetValve,
+    /// `None`: the built-in lossless line of today's quarter-wave circuit.
+    pipe: Option<PipeSpec>,
+    length: f64,
+    tank_pressure: f64,
+}
+
+fn parts(args: &CircuitArgs) -> CliResult<Parts> {
+    let valve = match &args.params {
+        Some(path) => SiFile::read(path)?.volume_valve()?.0.valve,
+        None => PoppetValve::EXAMPLE,
+    };
+    let pipe = match &args.pipe {
+        Some(path) => Some(PipeSpec::read(path)?),
+        None => None,
+    };
+    let (length, source) = match (args.length, &pipe) {
+        (Some(l), _) => (l, "--length".to_string()),
+        (None, Some(p)) => (p.length, format!("length in {}", path_of(&args.pipe))),
+        (None, None) => (DEFAULT_LENGTH, "--length".to_string()),
+    };
+    if length <= 0.0 {
+        return Err(CliError(format!(
+            "{source} {} m must be positive",
+            readable(length)
+        )));
+    }
+    if length > MAX_LENGTH {
+        return Err(CliError(format!(
+            "{source} {} m is longer than {} m (1000 km)",
+            readable(length),
+            readable(MAX_LENGTH)
+        )));
+    }
+    let tank_pressure = args
+        .tank_pressure
+        .unwrap_or(TANK_OVER_SET * valve.set_pressure);
+    Ok(Parts {
+        pipe: pipe.map(|p| p.with_length(length)),
+        valve,
+        length,
+        tank_pressure,
+    })
+}
+
+fn path_of(path: &Option<PathBuf>) -> String {
+    path.as_ref()
+        .map_or_else(String::new, |p| p.display().to_string())
+}
+
 pub fn run(args: &CircuitArgs) -> CliResult {
-    finite("length", args.length)?;
+    if let Some(l) = args.length {
+        finite("length", l)?;
+    }
+    if let Some(p) = args.tank_pressure {
+        finite("tank-pressure", p)?;
+    }
     finite("t-end", args.t_end)?;
     for (flag, v) in [
-        ("tank-pressure", args.tank_pressure),
         ("steps-per-delay", args.steps_per_delay),
         ("kick", args.kick),
     ] {
@@ -173,19 +260,6 @@ pub fn run(args: &CircuitArgs) -> CliResult {
     if args.thesis_split {
         return run_thesis_split(args);
     }
-    if args.length <= 0.0 {
-        return Err(CliError(format!(
-            "--length {} must be positive",
-            readable(args.length)
-        )));
-    }
-    if args.length > MAX_LENGTH {
-        return Err(CliError(format!(
-            "--length {} m is longer than {} m (1000 km)",
-            readable(args.length),
-            readable(MAX_LENGTH)
-        )));
-    }
     if args.steps_per_delay > MAX_ROWS {
         return Err(CliError(format!(
             "--steps-per-delay {} is more than {}",
@@ -193,42 +267,124 @@ pub fn run(args: &CircuitArgs) -> CliResult {
             readable(MAX_ROWS)
         )));
     }
-    let (mut circuit, linear) = quarter_wave(
-        args.length,
-        args.tank_pressure,
+    let parts = parts(args)?;
+    let kick = (!args.from_rest).then_some(args.kick);
+    if args.params.is_none() && args.pipe.is_none() {
+        let (circuit, linear) = quarter_wave(
+            parts.length,
+            parts.tank_pressure,
+            args.steps_per_delay,
+            kick,
+        )
+        .map_err(CliError)?;
+        if args.stability {
+            let friction = with_friction(&linear, args)?;
+            let wave_speed = circuit.line.params().wave_speed;
+            return print_stability(&linear, friction.as_ref(), &parts, wave_speed);
+        }
+        return simulate(circuit, args, &parts);
+    }
+    // The built-in line as a pipe: lossless, one reach (the lossless line to rounding,
+    // tests/circuit_real_pipe.rs).
+    let pipe = parts.pipe.unwrap_or(PipeSpec {
+        length: parts.length,
+        inner_diameter: LineParams::DEFAULT.diameter,
+        density: LineParams::DEFAULT.density,
+        bulk_modulus: LineParams::DEFAULT.density * LineParams::DEFAULT.wave_speed.powi(2),
+        viscosity: FrictionParams::DEFAULT.viscosity,
+        roughness: FrictionParams::DEFAULT.roughness,
+        friction: FrictionModel::None,
+        reaches: 1,
+        cavitation: CavitationModel::None,
+        vapour_pressure: Cavitation::DEFAULT.vapour_pressure,
+        outlet_pressure: Cavitation::DEFAULT.outlet_pressure,
+        wave_speed: Some(LineParams::DEFAULT.wave_speed),
+        young_modulus: None,
+        wall_thickness: None,
+    });
+    pipe.check_steps_per_delay(args.steps_per_delay)
+        .map_err(|e| {
+            CliError(format!(
+                "--steps-per-delay {}: {e}",
+                readable(args.steps_per_delay)
+            ))
+        })?;
+    if !args.stability {
+        let step = pipe.line_params().delay() / args.steps_per_delay;
+        check_rows(args.t_end, step, "--length, --steps-per-delay")?;
+        let updates = (args.t_end / step).ceil() * pipe.reaches as f64;
+        if updates > MAX_REACH_UPDATES {
+            return Err(CliError(format!(
+                "--t-end {} over {} reaches is {} reach updates, more than {}",
+                readable(args.t_end),
+                pipe.reaches,
+                readable(updates),
+                readable(MAX_REACH_UPDATES)
+            )));
+        }
+    }
+    let (circuit, linear) = quarter_wave_pipe(
+        &parts.valve,
+        &pipe,
+        parts.tank_pressure,
         args.steps_per_delay,
-        (!args.from_rest).then_some(args.kick),
+        kick,
     )
     .map_err(CliError)?;
     if args.stability {
-        let friction = with_friction(&linear, args)?;
-        let critical = linear
-            .critical(0.01, 1000.0)
-            .map_err(|e| CliError(e.to_string()))?;
-        let at_length = linear.track(critical.root, critical.length, args.length);
-        let report = serde_json::json!({
-            "critical_length_m": critical.length,
-            "critical_frequency_hz": critical.root.frequency(),
-            "quarter_wave_frequency_at_critical_length_hz": critical.quarter_wave_frequency,
-            "quarter_wave_frequency_hz": circuit.line.params().wave_speed / (4.0 * args.length),
-            "valve_frequency_hz": critical.valve_frequency,
-            "length_m": args.length,
-            "root_at_length": at_length.map(|r| serde_json::json!({
-                "rate_per_s": r.rate, "frequency_hz": r.frequency()
-            })),
-            "equilibrium": linear.equilibrium,
-            "with_friction": match &friction {
-                None => serde_json::Value::Null,
-                Some(f) => {
-                    let mut r = stability_report(f, args.length)?;
-                    r["pipe"] = serde_json::to_value(f.pipe)?;
-                    r
-                }
-            },
-        });
-        crate::common::println(serde_json::to_string_pretty(&report)?)?;
-        return Ok(());
+        let lossless = QuarterWave {
+            pipe: None,
+            ..linear
+        };
+        let friction = linear.pipe.is_some().then_some(linear);
+        return print_stability(&lossless, friction.as_ref(), &parts, pipe.wave_speed());
     }
+    simulate(circuit, args, &parts)
+}
+
+/// `--stability`: the lossless linearisation, and the one with the line's friction.
+fn print_stability(
+    linear: &QuarterWave,
+    friction: Option<&QuarterWave>,
+    parts: &Parts,
+    wave_speed: f64,
+) -> CliResult {
+    let length = parts.length;
+    let critical = linear
+        .critical(0.01, 1000.0)
+        .map_err(|e| CliError(e.to_string()))?;
+    let at_length = linear.track(critical.root, critical.length, length);
+    let report = serde_json::json!({
+        "critical_length_m": critical.length,
+        "critical_frequency_hz": critical.root.frequency(),
+        "quarter_wave_frequency_at_critical_length_hz": critical.quarter_wave_frequency,
+        "quarter_wave_frequency_hz": wave_speed / (4.0 * length),
+        "valve_frequency_hz": critical.valve_frequency,
+        "length_m": length,
+        "tank_pressure_pa": parts.tank_pressure,
+        "root_at_length": at_length.map(|r| serde_json::json!({
+            "rate_per_s": r.rate, "frequency_hz": r.frequency()
+        })),
+        "equilibrium": linear.equilibrium,
+        "with_friction": match friction {
+            None => serde_json::Value::Null,
+            Some(f) => {
+                let mut r = stability_report(f, length)?;
+                r["pipe"] = serde_json::to_value(f.pipe)?;
+                r
+            }
+        },
+    });
+    crate::common::println(serde_json::to_string_pretty(&report)?)
+}
+
+/// The run of a quarter-wave circuit on any line, sampled at every communication point, to
+/// the CSV (and SVG) of the flags.
+fn simulate<L: TlmLine>(
+    mut circuit: LineCircuit<Tank, TlmValve, L>,
+    args: &CircuitArgs,
+    parts: &Parts,
+) -> CliResult {
     check_rows(
         args.t_end,
         circuit.step_size(),
@@ -250,26 +406,39 @@ pub fn run(args: &CircuitArgs) -> CliResult {
             ));
         })
         .map_err(|e| CliError(e.to_string()))?;
+    let svg = match &args.svg {
+        Some(path) => {
+            let series = |i: usize, scale: f64| -> Vec<(f64, f64)> {
+                rows.iter().map(|(r, _)| (r[0], r[i] * scale)).collect()
+            };
+            let title = format!(
+                "L = {} m, tank {} bar",
+                parts.length,
+                parts.tank_pressure * 1e-5
+            );
+            let panels = [
+                Panel::new(&format!("Valve pressure ({title})"), "t [s]", "p [bar]")
+                    .with(Series::new(Style::Line, series(2, 1e-5))),
+                Panel::new("Lift", "t [s]", "x [mm]")
+                    .with(Series::new(Style::Line, series(4, 1e3))),
+            ];
+            // Written to its partial file now and moved into place after the CSV, so that a
+            // failure of either leaves neither.
+            let text = render_svg(&panels, 900, 600).map_err(CliError)?;
+            let mut out = OutputFile::create(path)?;
+            let written = out.writer().write_all(text.as_bytes());
+            written.map_err(|e| out.failed(e))?;
+            Some(out)
+        }
+        None => None,
+    };
     write_rows::<PortFmu<Tlm>, 5>(
         &args.output,
         ["time", "tank_flow", "valve_pressure", "valve_flow", "lift"],
         &rows,
     )?;
-    if let Some(svg) = &args.svg {
-        let series = |i: usize, scale: f64| -> Vec<(f64, f64)> {
-            rows.iter().map(|(r, _)| (r[0], r[i] * scale)).collect()
-        };
-        let title = format!(
-            "L = {} m, tank {} bar",
-            args.length,
-            args.tank_pressure * 1e-5
-        );
-        let panels = [
-            Panel::new(&format!("Valve pressure ({title})"), "t [s]", "p [bar]")
-                .with(Series::new(Style::Line, series(2, 1e-5))),
-            Panel::new("Lift", "t [s]", "x [mm]").with(Series::new(Style::Line, series(4, 1e3))),
-        ];
-        write_text(svg, &render_svg(&panels, 900, 600).map_err(CliError)?)?;
+    if let Some(out) = svg {
+        out.finish()?;
     }
     crate::common::println(format!(
         "{} samples to {}; {} impacts",
