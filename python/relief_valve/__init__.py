@@ -3,7 +3,10 @@
 A thin layer over the Rust library: the native event-accurate simulator with the chatter
 bypass, the thesis's analyses (orbit, border orbit, Poincaré sections, bifurcation diagrams),
 regime classification and regime maps that run on all local cores or on a Dask cluster, and
-the path of the packaged FMUs. Results are NumPy arrays (structured, float64 unless said
+the path of the packaged FMUs. A real valve (hydraulics.md §6: a lift stop, flow force and
+opening-dependent discharge) is a :class:`Params` with a shape, or the valve of an SI
+parameter file (:func:`si_valve`); ``simulate``, ``equilibrium`` and ``characteristic``
+take it, the thesis's analyses refuse it. Results are NumPy arrays (structured, float64 unless said
 otherwise) holding exactly the bits the library computed. There is no global state: every
 call takes its parameters and options.
 
@@ -40,17 +43,21 @@ from ._args import (
 )
 from ._analysis import (
     EVENT_KINDS,
+    MODES,
+    SURFACES,
     Bifurcation,
     Regime,
     Trajectory,
     bifurcation,
     border,
+    equilibrium,
     orbit,
     poincare,
     regime,
     simulate,
 )
 from ._fmu import fmu_path
+from ._si import MAX_CHARACTERISTIC_POINTS, SI_KEYS, SiValve, characteristic, si_valve
 from ._maps import REGIME_KINDS, RegimeMap, regime_chunk, regime_map
 from ._options import MAX_POINTS_UNFORCED, THESIS_SECTION, Params, RegimeOptions, Solver
 
@@ -73,12 +80,20 @@ __all__ = [
     "MAX_DPI",
     "ArgumentTypeError",
     "EVENT_KINDS",
+    "MODES",
+    "SURFACES",
+    "SI_KEYS",
+    "MAX_CHARACTERISTIC_POINTS",
+    "SiValve",
     "REGIME_KINDS",
     "Trajectory",
     "Bifurcation",
     "Regime",
     "RegimeMap",
     "simulate",
+    "equilibrium",
+    "si_valve",
+    "characteristic",
     "orbit",
     "border",
     "poincare",

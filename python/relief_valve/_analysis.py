@@ -22,6 +22,11 @@ from ._options import (
 
 #: Names of the event kinds, by their code in ``Trajectory.events["kind_code"]``.
 EVENT_KINDS: Tuple[str, ...] = tuple(_DEFAULTS["event_kinds"])
+#: Names of the samples' modes, by their code in ``Trajectory.samples["mode"]``: flight,
+#: resting on the seat (``"stick"``), resting on the lift stop (``"stick at stop"``).
+MODES: Tuple[str, ...] = tuple(_DEFAULTS["mode_names"])
+#: Names of the constraint surfaces, by their code in ``Trajectory.events["surface_code"]``.
+SURFACES: Tuple[str, ...] = ("seat", "stop")
 
 
 def table(columns: Sequence[Tuple[str, str, Any]]) -> np.ndarray:
@@ -42,10 +47,13 @@ class Trajectory:
     """A simulated run.
 
     samples: structured array ``time, lift, velocity, pressure, valve_flow`` (float64) and
-    ``mode`` (uint8: 0 flight, 1 stick), empty when run without ``dt``; events: structured
-    array ``time, kind_code (uint8), kind (str), lift, velocity, pressure`` — the state just
-    before each impact, bypass, settle or release; counts: events, steps and evaluations;
-    final_time, final_state ``(lift, velocity, pressure)``, final_mode.
+    ``mode`` (uint8, names in ``MODES``: 0 flight, 1 stick on the seat, 2 stick at the
+    stop), empty when run without ``dt``; events: structured array ``time, kind_code
+    (uint8), kind (str), surface_code (uint8), surface (str: ``"seat"`` or ``"stop"``),
+    lift, velocity, pressure`` — the state just before each impact, bypass, settle or
+    release, and the surface it happens at; counts: events, steps and evaluations;
+    final_time, final_state ``(lift, velocity, pressure)``, final_mode (``"flight"``,
+    ``"stick"`` or ``"stick at stop"``).
     """
 
     samples: np.ndarray
@@ -98,6 +106,8 @@ def simulate(
             ("time", "<f8"),
             ("kind_code", "u1"),
             ("kind", "U7"),
+            ("surface_code", "u1"),
+            ("surface", "U4"),
             ("lift", "<f8"),
             ("velocity", "<f8"),
             ("pressure", "<f8"),
@@ -107,6 +117,8 @@ def simulate(
         full[name] = events[name]
     full["kind_code"] = events["kind"]
     full["kind"] = names[events["kind"]] if len(events) else []
+    full["surface_code"] = events["surface"]
+    full["surface"] = np.array(SURFACES)[events["surface"]] if len(events) else []
     return Trajectory(
         samples=table(out["samples"]),
         events=full,
@@ -115,6 +127,16 @@ def simulate(
         final_state=tuple(out["final_state"]),
         final_mode=out["final_mode"],
     )
+
+
+def equilibrium(params: Optional[Params] = None) -> Dict[str, Any]:
+    """The free-flight equilibrium of the valve, with its shape, as ``valve equilibrium``:
+    ``lift, velocity, pressure, on_stop`` (the open equilibrium lies beyond the stop: the plug
+    rests on it, and the eigenvalues are the flight field's there), ``jacobian`` (3 × 3, by
+    rows: with a shape ``[[0, 1, 0], [f'·y3 − 1, −κ, f], [−β·(g'·y1 + g)·√y3, 0,
+    −β·g·y1/(2·√y3)]]``), ``eigenvalues`` ``[(re, im), ...]`` (the real one first),
+    ``saddle_focus``, ``shilnikov``, ``shilnikov_ratio``, ``saddle_quantity``."""
+    return dict(_native.equilibrium(params_dict(params)))
 
 
 def orbit(

@@ -4,7 +4,7 @@
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 Column = Tuple[str, str, Union[bytes, List[Optional[str]]]]
-ParamsDict = Dict[str, float]
+ParamsDict = Dict[str, Any]
 SolverDict = Dict[str, Any]
 RegimeDict = Dict[str, Any]
 MapSpec = Dict[str, Any]
@@ -25,6 +25,9 @@ def simulate(
     initial: Optional[Tuple[float, float, float]],
     max_events: int,
 ) -> Dict[str, Any]: ...
+def equilibrium(params: ParamsDict) -> Dict[str, Any]: ...
+def si_valve(text: str, json: bool) -> Dict[str, Any]: ...
+def characteristic(text: str, json: bool, flows: Sequence[float]) -> List[Column]: ...
 def orbit(params: ParamsDict, solver: SolverDict, max_time: float) -> Dict[str, Any]: ...
 def border(
     params: ParamsDict, solver: SolverDict, section: float, q_lo: float, q_hi: float, tol: float

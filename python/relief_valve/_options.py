@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Any, Dict, Optional
+from typing import Any, Dict, Optional, Tuple
 
 from . import _args, _native
 
@@ -17,6 +17,10 @@ _R = _DEFAULTS["regime"]
 THESIS_SECTION: float = _DEFAULTS["thesis_section"]
 #: Maps with more points than this need ``force=True`` on one machine.
 MAX_POINTS_UNFORCED: int = _DEFAULTS["max_points_unforced"]
+#: The shape's parameters that are tuples, with their lengths.
+_SHAPE_TUPLES = {"area_coefficients": 3, "discharge_coefficients": 2}
+#: The real valve's shape parameters (hydraulics.md §6).
+_SHAPE = ("max_lift", "stop_restitution", "area_coefficients", "area_cap", "discharge_coefficients")
 
 
 @dataclass(frozen=True)
@@ -25,9 +29,20 @@ class Params:
 
     q: pump flow rate (>= 0); delta: spring precompression (> 0); r: coefficient of
     restitution (0 < r < 1); kappa: viscous damping (>= 0); beta: compliance to stiffness
-    ratio (> 0); eps: bypass tolerance (> 0). They are checked by the library when the
-    parameters are built: a value outside its domain raises ``ValueError`` with the message
-    ``valve`` prints, a value that is not a real number an ``ArgumentTypeError``.
+    ratio (> 0); eps: bypass tolerance (> 0).
+
+    A real valve's shape (hydraulics.md §6), dimensionless, with ``s = y1/max_lift``; the
+    defaults are the thesis valve: max_lift: the lift stop y1_max (> 0; ``inf``: none);
+    stop_restitution: the restitution at the stop (0 < r_s < 1); area_coefficients
+    ``(a1, a2, a3)`` of the effective-area factor ``f = min(area_cap, 1 + a1·s + a2·s² +
+    a3·s³)`` (> 0 on [0, 1]); area_cap: its cap (>= 1; ``inf``: none);
+    discharge_coefficients ``(c1, c2)``: the discharge coefficient relative to the closed
+    valve's, ``Cd/Cd(0) = 1 + c1·s + c2·s²`` (> 0 on [0, 1]). The polynomials need a stop.
+    :func:`si_valve` gives the parameters of an SI parameter file.
+
+    They are checked by the library when the parameters are built: a value outside its
+    domain raises ``ValueError`` with the message ``valve`` prints, a value that is not a
+    real number an ``ArgumentTypeError``.
     """
 
     q: float = _P["q"]
@@ -36,17 +51,38 @@ class Params:
     kappa: float = _P["kappa"]
     beta: float = _P["beta"]
     eps: float = _P["eps"]
+    max_lift: float = _P["max_lift"]
+    stop_restitution: float = _P["stop_restitution"]
+    area_coefficients: Tuple[float, float, float] = tuple(_P["area_coefficients"])  # type: ignore[assignment]
+    area_cap: float = _P["area_cap"]
+    discharge_coefficients: Tuple[float, float] = tuple(_P["discharge_coefficients"])  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
         for name in _P:
-            object.__setattr__(self, name, _args.real(name, getattr(self, name)))
-        _args.library_check(_native.check_params, self.as_dict(), _P)
+            value = getattr(self, name)
+            if name in _SHAPE_TUPLES:
+                value = _args.pair(name, value, (_args.real,) * _SHAPE_TUPLES[name])
+            else:
+                value = _args.real(name, value)
+            object.__setattr__(self, name, value)
+        values = self.as_dict()
+        # The shape's fields are checked together (the polynomials need the stop), after the
+        # model's parameters, each of those on its own.
+        thesis = {k: v for k, v in _P.items() if k in _SHAPE}
+        model = {k: v for k, v in values.items() if k not in _SHAPE}
+        _args.library_check(_native.check_params, dict(model, **thesis), _P)
+        _native.check_params(values)
+
+    @property
+    def has_stop(self) -> bool:
+        """Whether the plug has a lift stop."""
+        return self.max_lift != float("inf")
 
     def replace(self, **changes: float) -> "Params":
         """A copy with some parameters changed."""
         return dataclasses.replace(self, **changes)
 
-    def as_dict(self) -> Dict[str, float]:
+    def as_dict(self) -> Dict[str, Any]:
         return dataclasses.asdict(self)
 
 
@@ -119,7 +155,7 @@ class RegimeOptions:
         return dataclasses.asdict(self)
 
 
-def params_dict(params: Optional[Params]) -> Dict[str, float]:
+def params_dict(params: Optional[Params]) -> Dict[str, Any]:
     return (_args.instance("params", params, Params) or Params()).as_dict()
 
 

@@ -9,7 +9,7 @@ use relief_valve::analysis::bifurcation::Param;
 use relief_valve::analysis::poincare::{AnalysisError, ReturnOptions, SectionPoint};
 use relief_valve::analysis::regime::{Regime, RegimeKind, RegimeOptions};
 use relief_valve::analysis::regime_map::{Axis, Grid, ValvePlane};
-use relief_valve::model::ValveParams;
+use relief_valve::model::{ReliefValve, ValveParams, ValveShape};
 use relief_valve::sim::{ImpactPolicy, SimOptions};
 use relief_valve::solver::{Method, Tolerances};
 
@@ -29,7 +29,9 @@ fn invalid(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
-/// The model parameters, by the names of the `valve` flags.
+/// The model parameters, by the names of the `valve` flags, and a real valve's shape
+/// (hydraulics.md §6, dimensionless: `max_lift` is y1_max, `discharge_coefficients` are
+/// relative to the closed valve's, c_i = b_i/b0).
 #[derive(FromPyObject)]
 #[pyo3(from_item_all)]
 pub struct ParamsIn {
@@ -39,10 +41,15 @@ pub struct ParamsIn {
     kappa: f64,
     beta: f64,
     eps: f64,
+    max_lift: f64,
+    stop_restitution: f64,
+    area_coefficients: [f64; 3],
+    area_cap: f64,
+    discharge_coefficients: [f64; 2],
 }
 
 impl ParamsIn {
-    pub fn valve(&self) -> PyResult<ValveParams> {
+    fn params(&self) -> PyResult<ValveParams> {
         let p = ValveParams {
             kappa: self.kappa,
             beta: self.beta,
@@ -52,6 +59,48 @@ impl ParamsIn {
             bypass_tolerance: self.eps,
         };
         p.validate().map_err(invalid)?;
+        Ok(p)
+    }
+
+    pub fn shape(&self) -> ValveShape {
+        ValveShape {
+            max_lift: self.max_lift,
+            stop_restitution: self.stop_restitution,
+            area_coefficients: self.area_coefficients,
+            area_cap: self.area_cap,
+            discharge_factors: self.discharge_coefficients,
+        }
+    }
+
+    /// The valve with its shape, both validated (the thesis shape gives the thesis valve).
+    pub fn relief_valve(&self) -> PyResult<ReliefValve> {
+        ReliefValve::with_shape(self.params()?, self.shape()).map_err(invalid)
+    }
+
+    /// The parameters of an analysis that takes the thesis valve only: a real valve's shape
+    /// is refused (naming the first shape parameter given) rather than ignored.
+    pub fn valve(&self) -> PyResult<ValveParams> {
+        let p = self.params()?;
+        self.shape().validate().map_err(invalid)?;
+        let thesis = ValveShape::THESIS;
+        let given = [
+            ("max_lift", self.max_lift != thesis.max_lift),
+            (
+                "area_coefficients",
+                self.area_coefficients != thesis.area_coefficients,
+            ),
+            (
+                "discharge_coefficients",
+                self.discharge_coefficients != thesis.discharge_factors,
+            ),
+            ("area_cap", self.area_cap != thesis.area_cap),
+        ];
+        if let Some((name, _)) = given.iter().find(|(_, g)| *g) {
+            return Err(invalid(format!(
+                "{name}: this analysis takes the thesis valve (no stop, f = 1, constant Cd); \
+                 a real valve's shape is run by simulate(), equilibrium() and characteristic()"
+            )));
+        }
         Ok(p)
     }
 }

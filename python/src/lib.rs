@@ -12,6 +12,7 @@
 )]
 
 mod convert;
+mod si;
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -21,6 +22,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use relief_valve::analysis::bifurcation::{Sweep, sweep};
 use relief_valve::analysis::border::find_border;
+use relief_valve::analysis::equilibrium::shaped_equilibrium;
 use relief_valve::analysis::orbit::measure_orbit;
 use relief_valve::analysis::plot::{Series, render_category_map};
 use relief_valve::analysis::poincare::{ReturnOptions, THESIS_SECTION, poincare as section_points};
@@ -29,7 +31,8 @@ use relief_valve::analysis::regime_map::{
     COLOURS, MAX_POINTS_UNFORCED, RegimePlane, ValvePlane, check_map, complete_chatter_edge,
     figure, map_chunk, regime_map as rayon_map, to_csv,
 };
-use relief_valve::model::{LIFT, PRESSURE, ReliefValve, State, VELOCITY, ValveParams, flight};
+use relief_valve::model::hybrid_model::Side;
+use relief_valve::model::{LIFT, PRESSURE, ReliefValve, State, VELOCITY, ValveParams, ValveShape};
 use relief_valve::sim::{Event, EventKind, Mode, Observer, Simulator};
 
 use convert::{Columns, MapSpec, ParamsIn, RegimeIn, SolverIn, param_named, regimes_from};
@@ -57,7 +60,14 @@ fn defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     params.set_item("kappa", p.kappa)?;
     params.set_item("beta", p.beta)?;
     params.set_item("eps", p.bypass_tolerance)?;
+    let shape = ValveShape::THESIS;
+    params.set_item("max_lift", shape.max_lift)?;
+    params.set_item("stop_restitution", shape.stop_restitution)?;
+    params.set_item("area_coefficients", shape.area_coefficients.to_vec())?;
+    params.set_item("area_cap", shape.area_cap)?;
+    params.set_item("discharge_coefficients", shape.discharge_factors.to_vec())?;
     d.set_item("params", params)?;
+    d.set_item("mode_names", MODE_NAMES)?;
     let solver = PyDict::new(py);
     solver.set_item("rtol", s.rtol)?;
     solver.set_item("atol", s.atol)?;
@@ -100,7 +110,7 @@ fn defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 /// Refuses parameters outside their domain (`Params` checks itself when built).
 #[pyfunction]
 fn check_params(params: ParamsIn) -> PyResult<()> {
-    params.valve().map(|_| ())
+    params.relief_valve().map(|_| ())
 }
 
 /// Refuses solver options a run cannot use (`Solver` checks itself when built).
@@ -130,10 +140,25 @@ fn event_code(kind: EventKind) -> u8 {
     }
 }
 
+/// The samples' modes by their code: flight, resting on the seat, resting on the stop (the
+/// names `valve simulate` writes).
+const MODE_NAMES: [&str; 3] = ["flight", "stick", "stick at stop"];
+
+/// The code of a sample's mode: resting on the stop is told from resting on the seat by the
+/// lift, which the simulator puts exactly on the surface it rests on (0 on the seat).
+fn mode_code(mode: Mode, y: &State<3>) -> u8 {
+    match mode {
+        Mode::Flight => 0,
+        Mode::Stick if y[LIFT] > 0.0 => 2,
+        Mode::Stick => 1,
+    }
+}
+
 /// Samples and events of a run, as `valve simulate` writes them. It keeps at most
 /// `max_events` events (none when 0) and ends the run when there would be more.
 #[derive(Default)]
 struct Recorder {
+    valve: ReliefValve,
     max_events: usize,
     too_many_events: bool,
     time: Vec<f64>,
@@ -142,6 +167,8 @@ struct Recorder {
     mode: Vec<u8>,
     event_time: Vec<f64>,
     event_kind: Vec<u8>,
+    /// 0 at the seat, 1 at the stop.
+    event_surface: Vec<u8>,
     event_state: [Vec<f64>; 3],
 }
 
@@ -156,6 +183,7 @@ impl Observer<3> for Recorder {
         }
         self.event_time.push(e.time);
         self.event_kind.push(event_code(e.kind));
+        self.event_surface.push(u8::from(e.side == Side::Upper));
         for (c, v) in self.event_state.iter_mut().zip([LIFT, VELOCITY, PRESSURE]) {
             c.push(e.before[v]);
         }
@@ -166,8 +194,8 @@ impl Observer<3> for Recorder {
         for (c, v) in self.state.iter_mut().zip([LIFT, VELOCITY, PRESSURE]) {
             c.push(y[v]);
         }
-        self.flow.push(flight::valve_flow(y));
-        self.mode.push(u8::from(mode == Mode::Stick));
+        self.flow.push(self.valve.valve_flow(y));
+        self.mode.push(mode_code(mode, y));
     }
 
     fn done(&self) -> bool {
@@ -188,18 +216,19 @@ fn simulate<'py>(
     initial: Option<(f64, f64, f64)>,
     max_events: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let p = params.valve()?;
+    let valve = params.relief_valve()?;
     let options = solver.options()?;
     let start = initial.map_or_else(
-        || State::<3>::from(p.release_state()),
+        || State::<3>::from(valve.params.release_state()),
         |(l, v, pr)| State::<3>::new(l, v, pr),
     );
     // The parameters and options were checked by the Python layer: what is refused here is
     // the initial state.
-    let mut sim = Simulator::new(ReliefValve::new(p).map_err(invalid)?, 0.0, start, options)
-        .map_err(|e| invalid(format!("initial: {e}")))?;
+    let mut sim =
+        Simulator::new(valve, 0.0, start, options).map_err(|e| invalid(format!("initial: {e}")))?;
     let (rec, outcome) = py.detach(move || {
         let mut rec = Recorder {
+            valve,
             max_events,
             ..Recorder::default()
         };
@@ -231,6 +260,7 @@ fn simulate<'py>(
     let events = Columns::default()
         .f64("time", &rec.event_time)
         .u8("kind", &rec.event_kind)
+        .u8("surface", &rec.event_surface)
         .f64("lift", lift)
         .f64("velocity", velocity)
         .f64("pressure", pressure);
@@ -248,8 +278,119 @@ fn simulate<'py>(
     let y = sim.state();
     d.set_item("final_time", sim.time())?;
     d.set_item("final_state", (y[LIFT], y[VELOCITY], y[PRESSURE]))?;
-    d.set_item("final_mode", sim.mode().name())?;
+    let at_stop = sim.mode() == Mode::Stick && sim.contact() == Side::Upper;
+    d.set_item(
+        "final_mode",
+        if at_stop {
+            MODE_NAMES[2]
+        } else {
+            sim.mode().name()
+        },
+    )?;
     Ok(d)
+}
+
+/// The free-flight equilibrium of a valve (with its shape), its Jacobian's eigenvalues and
+/// their classification, as `valve equilibrium` prints them.
+#[pyfunction]
+fn equilibrium<'py>(py: Python<'py>, params: ParamsIn) -> PyResult<Bound<'py, PyDict>> {
+    let valve = params.relief_valve()?;
+    valve.params.check_scale().map_err(invalid)?;
+    let e = shaped_equilibrium(&valve);
+    let d = PyDict::new(py);
+    d.set_item("lift", e.lift)?;
+    d.set_item("velocity", e.velocity)?;
+    d.set_item("pressure", e.pressure)?;
+    d.set_item("on_stop", e.on_stop)?;
+    d.set_item("jacobian", e.jacobian.map(|row| row.to_vec()).to_vec())?;
+    d.set_item(
+        "eigenvalues",
+        e.eigenvalues
+            .iter()
+            .map(|z| (z[0], z[1]))
+            .collect::<Vec<_>>(),
+    )?;
+    d.set_item("saddle_focus", e.saddle_focus)?;
+    d.set_item("shilnikov", e.shilnikov)?;
+    d.set_item("shilnikov_ratio", e.shilnikov_ratio)?;
+    d.set_item("saddle_quantity", e.saddle_quantity)?;
+    Ok(d)
+}
+
+/// The dimensionless valve of an SI parameter file's text (TOML, or JSON when `json`): its
+/// parameters (the dict of `Params`), scales, initial state in model units, and the stop's
+/// flow (m³/s) when it has a stop.
+#[pyfunction]
+fn si_valve<'py>(py: Python<'py>, text: &str, json: bool) -> PyResult<Bound<'py, PyDict>> {
+    let s = si::SiValve::read(text, json)?;
+    let (p, shape) = (s.valve.params, s.valve.shape());
+    let params = PyDict::new(py);
+    params.set_item("q", p.q)?;
+    params.set_item("delta", p.delta)?;
+    params.set_item("r", p.r)?;
+    params.set_item("kappa", p.kappa)?;
+    params.set_item("beta", p.beta)?;
+    params.set_item("eps", p.bypass_tolerance)?;
+    params.set_item("max_lift", shape.max_lift)?;
+    params.set_item("stop_restitution", shape.stop_restitution)?;
+    params.set_item("area_coefficients", shape.area_coefficients.to_vec())?;
+    params.set_item("area_cap", shape.area_cap)?;
+    params.set_item("discharge_coefficients", shape.discharge_factors.to_vec())?;
+    let scales = PyDict::new(py);
+    let sc = s.scales;
+    scales.set_item("x_ref", sc.x_ref)?;
+    scales.set_item("t_ref", sc.t_ref)?;
+    scales.set_item("p_ref", sc.p_ref)?;
+    scales.set_item("q_ref", sc.q_ref)?;
+    scales.set_item("v_ref", sc.v_ref())?;
+    let d = PyDict::new(py);
+    d.set_item("params", params)?;
+    d.set_item("scales", scales)?;
+    d.set_item("initial", s.initial)?;
+    d.set_item("stop_flow", s.stop_flow())?;
+    Ok(d)
+}
+
+/// The static characteristic of an SI parameter file's valve at the pump flows `flows`
+/// (m³/s), as `valve characteristic` computes it: columns flow, lift, gauge_pressure (SI),
+/// on_stop, and the eigenvalues' real and imaginary parts (1/s; NaN on the stop).
+#[pyfunction]
+fn characteristic<'py>(
+    py: Python<'py>,
+    text: &str,
+    json: bool,
+    flows: Vec<f64>,
+) -> PyResult<Bound<'py, PyList>> {
+    let s = si::SiValve::read(text, json)?;
+    let points = py.detach(|| {
+        flows
+            .iter()
+            .map(|&q| s.characteristic_point(q))
+            .collect::<PyResult<Vec<_>>>()
+    })?;
+    let col = |f: &dyn Fn(&si::CharacteristicSi) -> f64| points.iter().map(f).collect::<Vec<_>>();
+    let eig = |k: usize, part: usize| {
+        col(&|p: &si::CharacteristicSi| {
+            p.eigenvalues
+                .as_ref()
+                .and_then(|ev| ev.get(k))
+                .map_or(f64::NAN, |z| z[part])
+        })
+    };
+    let mut c = Columns::default()
+        .f64("flow", &col(&|p| p.flow))
+        .f64("lift", &col(&|p| p.lift))
+        .f64("gauge_pressure", &col(&|p| p.pressure))
+        .bool(
+            "on_stop",
+            &points.iter().map(|p| p.on_stop).collect::<Vec<_>>(),
+        );
+    for k in 0..3 {
+        c = c
+            .f64(&format!("eig{}_re", k + 1), &eig(k, 0))
+            .f64(&format!("eig{}_im", k + 1), &eig(k, 1));
+    }
+    c.into_py(py)
 }
 
 /// The complete-chatter orbit from release to release (`valve orbit`).
@@ -638,6 +779,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_regime_options, m)?)?;
     m.add_function(wrap_pyfunction!(check_returns, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(equilibrium, m)?)?;
+    m.add_function(wrap_pyfunction!(si_valve, m)?)?;
+    m.add_function(wrap_pyfunction!(characteristic, m)?)?;
     m.add_function(wrap_pyfunction!(orbit, m)?)?;
     m.add_function(wrap_pyfunction!(border, m)?)?;
     m.add_function(wrap_pyfunction!(poincare, m)?)?;

@@ -9,6 +9,7 @@ argument without hostile cases here fails `test_every_public_argument_has_hostil
 import dataclasses
 import inspect
 import math
+import pathlib
 import re
 
 import numpy as np
@@ -18,6 +19,7 @@ import relief_valve as rv
 from relief_valve import _args
 
 NAN, INF = float("nan"), float("inf")
+S6_VALVE = rv.si_valve(pathlib.Path(__file__).resolve().parents[2] / "docs" / "figures" / "characteristic-s6.toml")
 TYPE = rv.ArgumentTypeError
 
 # A small map, cheap to compute (12 points, a few returns each), for the methods of RegimeMap.
@@ -138,6 +140,31 @@ ARGUMENTS = [
     ("regime_chunk", "stop", lambda v: rv.regime_chunk(spec_of_small(), 0, v), count_kind(0, 12)),
     ("fmu_path", "fmi_version", lambda v: rv.fmu_path(v), count_kind(2, 3) + [(True, TYPE, "must be an integer")]),
     ("fmu_path", "model", lambda v: rv.fmu_path(2, v), [(v, TYPE, r"must be a str, not") for v in (None, 1, b"x")]),
+] + [
+    # A real valve's shape (issue 18): the stop and the cap may be infinite (none), not NaN.
+    ("Params", "max_lift", lambda v: rv.Params(max_lift=v),
+     real_kind(finite=False) + [(NAN, ValueError, r"max_lift = NaN"), (-INF, ValueError, r"max_lift = -inf")]),
+    ("Params", "area_cap", lambda v: rv.Params(max_lift=1.0, area_cap=v),
+     real_kind(finite=False) + [(NAN, ValueError, r"area_cap = NaN"), (0.5, ValueError, r"area_cap = 0.5")]),
+    ("Params", "stop_restitution", lambda v: rv.Params(max_lift=1.0, stop_restitution=v), real_kind()),
+] + [
+    ("Params", a, (lambda a, n: lambda v: rv.Params(max_lift=1.0, **{a: (v,) + (0.0,) * (n - 1)}))(a, n),
+     real_kind() + [(-5.0, ValueError, a)])
+    for a, n in (("area_coefficients", 3), ("discharge_coefficients", 2))
+] + [
+    ("Params", a, (lambda a: lambda v: rv.Params(max_lift=1.0, **{a: v}))(a),
+     [(v, TYPE, r"must be a tuple of") for v in (None, "abc", (0.1,), 1.0, (0.1, 0.2, 0.3, 0.4))])
+    for a in ("area_coefficients", "discharge_coefficients")
+] + [
+    ("equilibrium", "params", lambda v: rv.equilibrium(v), object_kind("Params")),
+    ("si_valve", "source", lambda v: rv.si_valve(v), PATH),
+    ("characteristic", "valve", lambda v: rv.characteristic(v), object_kind("SiValve")),
+    ("characteristic", "flows", lambda v: rv.characteristic(S6_VALVE, flows=[0.0, v]),
+     real_kind() + [(-1.0, ValueError, r"pump_flow = -1 m3/s")]),
+    ("characteristic", "start", lambda v: rv.characteristic(S6_VALVE, start=v, n=3), real_kind()),
+    ("characteristic", "stop", lambda v: rv.characteristic(S6_VALVE, stop=v, n=3),
+     [c for c in real_kind() if c[0] is not None] + [(-1.0, ValueError, r"stop = -1\.0 is outside")]),
+    ("characteristic", "n", lambda v: rv.characteristic(S6_VALVE, n=v), count_kind(1, 100_000)),
 ]
 
 
@@ -412,9 +439,9 @@ def test_numbers_in_messages_are_short():
 
 CONSTANTS = {"__version__", "THESIS_SECTION", "MAX_POINTS_UNFORCED", "EVENT_KINDS", "REGIME_KINDS", "MAX_TIME",
              "MAX_ROWS", "MAX_RETURNS", "MAX_REGIME_SAMPLES", "MAX_RETURNS_ONE_MACHINE", "MAX_RETURNS_CLUSTER",
-             "MAX_MAP_POINTS", "MAX_DPI"}
+             "MAX_MAP_POINTS", "MAX_DPI", "MODES", "SURFACES", "SI_KEYS", "MAX_CHARACTERISTIC_POINTS"}
 # Results the package returns (plain records it builds), and its exception.
-RESULTS = {"Trajectory", "Bifurcation", "Regime", "ArgumentTypeError"}
+RESULTS = {"Trajectory", "Bifurcation", "Regime", "ArgumentTypeError", "SiValve"}
 # RegimeMap's fields are checked as a whole (test_a_regime_map_checks_its_arrays_and_spec_when_built).
 BUILT_AS_A_WHOLE = {"RegimeMap"}
 

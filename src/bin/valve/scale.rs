@@ -73,9 +73,27 @@ pub fn run(args: &ScaleArgs) -> CliResult {
                 "units": {"precompression": "m", "area": "m2", "flow_coefficient": "m3/s per m.sqrt(Pa)"},
             },
         });
-        // A real valve's stop, on the same length scale: y1_max = x_max/x_ref (hydraulics.md §6).
-        if v.shape.max_lift.is_finite() {
-            out["groups"]["y1_max"] = serde_json::json!(v.shape.max_lift / s.x_ref);
+        // A real valve's shape on the same length scale (hydraulics.md §6): y1_max =
+        // x_max/x_ref, the stop's restitution, f's coefficients and cap (dimensionless
+        // already) and Cd's relative to b0. The symmetry y → λ·y carries y1_max with the
+        // lift (s = y1/y1_max is unchanged), so x_max/x0 = y1_max/δ is one more essential group.
+        if !v
+            .shape
+            .dimensionless(s.x_ref, v.discharge_coefficient)
+            .is_thesis()
+        {
+            let shape = v.shape.dimensionless(s.x_ref, v.discharge_coefficient);
+            out["groups"]["y1_max"] = serde_json::json!(shape.max_lift);
+            out["shape"] = serde_json::json!({
+                "y1_max": shape.max_lift,
+                "stop_restitution": shape.stop_restitution,
+                "area_coefficients": shape.area_coefficients,
+                "area_cap": shape.area_cap,
+                "discharge_factors": shape.discharge_factors,
+            });
+            if shape.has_stop() {
+                out["essential"]["y1_max_over_delta"] = serde_json::json!(shape.max_lift / g.delta);
+            }
         }
         crate::common::println(format!("{out}"))?;
         return Ok(());

@@ -31,7 +31,8 @@ pub struct SimulateArgs {
     #[arg(long, conflicts_with_all = ["q", "delta", "r", "kappa", "beta", "eps", "lift", "velocity", "pressure"])]
     pub params: Option<PathBuf>,
     /// CSV of samples: time,lift,velocity,pressure,valve_flow,mode (with --params, each header
-    /// carries its unit: time (s),lift (m),...).
+    /// carries its unit: time (s),lift (m),...); mode is flight, stick (on the seat) or
+    /// "stick at stop".
     #[arg(long)]
     pub output: Option<PathBuf>,
     /// CSV of events: time,kind,lift,velocity,pressure (the state just before the event).
@@ -159,8 +160,19 @@ impl Observer<3> for CsvWriter {
 
     fn on_sample(&mut self, t: f64, y: &State<3>, mode: Mode) {
         let (t, [x, v, p, q]) = (self.units.time(t), self.units.values(&self.valve, y));
+        // Resting on the stop is told from resting on the seat by the lift, which the
+        // simulator puts exactly on the surface it rests on (0 on the seat).
+        let side = if y[LIFT] > 0.0 {
+            Side::Upper
+        } else {
+            Side::Lower
+        };
         if let Some(out) = self.samples.as_mut() {
-            let line = writeln!(out.writer(), "{t},{x},{v},{p},{q},{}", mode.name());
+            let line = writeln!(
+                out.writer(),
+                "{t},{x},{v},{p},{q},{}",
+                mode_name(mode, side)
+            );
             self.keep(line, true);
         }
     }
@@ -200,6 +212,14 @@ fn si_simulator(
     let start = State::<3>::new(x / scales.x_ref, v / scales.v_ref(), y3);
     let sim = Simulator::new(valve, 0.0, start, solver.options()?)?;
     Ok((sim, Units::Si(scales)))
+}
+
+/// A mode's name in the outputs: resting on the stop is "stick at stop".
+fn mode_name(mode: Mode, side: Side) -> &'static str {
+    match (mode, side) {
+        (Mode::Stick, Side::Upper) => "stick at stop",
+        _ => mode.name(),
+    }
 }
 
 /// Whether the valve has a lift stop (its events then name their surface).
@@ -291,7 +311,7 @@ pub fn run(args: &SimulateArgs) -> CliResult {
         let [lift, velocity, pressure, valve_flow] = units.values(sim.model(), sim.state());
         let mut summary = serde_json::json!({
             "time": units.time(sim.time()),
-            "mode": sim.mode().name(),
+            "mode": mode_name(sim.mode(), sim.contact()),
             "lift": lift,
             "velocity": velocity,
             "pressure": pressure,
