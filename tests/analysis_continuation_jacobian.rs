@@ -102,6 +102,7 @@ fn section_map_jacobian_matches_central_differences() {
             };
             let setup = MapSetup {
                 params,
+                shape: None,
                 param,
                 section: 9.7,
                 returns: 1,

@@ -14,6 +14,7 @@ pub fn setup(q: f64) -> MapSetup {
             q,
             ..ValveParams::default()
         },
+        shape: None,
         param: Param::Q,
         section: SECTION,
         returns: 1,

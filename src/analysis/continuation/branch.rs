@@ -19,7 +19,7 @@ use super::ContinuationError;
 use super::floquet::{flip_direction, multipliers, period_doubling_test, saddle_node_test};
 use super::section_map::{MapSetup, MapValue};
 use super::shooting::{FixedPoint, NewtonOptions};
-use crate::analysis::poincare::{ReturnOptions, poincare};
+use crate::analysis::poincare::ReturnOptions;
 
 /// The kinds of special point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -70,8 +70,10 @@ pub struct BranchPoint {
     pub multipliers: [[f64; 2]; 2],
     /// All multipliers inside the unit circle.
     pub stable: bool,
-    /// Ordinary impacts in each return.
+    /// Ordinary impacts in each return, at the seat and the stop (the itinerary's signature).
     pub impacts: Vec<u64>,
+    /// Of those, the impacts at a real valve's lift stop in each return.
+    pub stop_impacts: Vec<u64>,
     /// Whether the orbit ends a chatter sequence in stick (complete chatter) in some return.
     pub complete_chatter: bool,
     /// The shortest stick time over the returns (NaN without stick).
@@ -429,6 +431,7 @@ fn point_of(n: &Node, index: usize, step: f64) -> BranchPoint {
         multipliers: [[mu[0].re, mu[0].im], [mu[1].re, mu[1].im]],
         stable: mu[0].norm() < 1.0,
         impacts: n.map.impacts.clone(),
+        stop_impacts: n.map.stop_impacts.clone(),
         complete_chatter: n.map.complete_chatters > 0,
         stick_time: n.map.min_stick_time,
         min_impact_speed: n.map.min_impact_speed,
@@ -499,7 +502,7 @@ fn release_crossing(setup: &MapSetup, p: f64) -> Result<Vector2<f64>, Continuati
         max_return_time: setup.max_return_time,
     };
     let at = setup.at(p);
-    let points = poincare(&at.params, &at.sim, at.section, &returns)?;
+    let points = at.release_points(&returns)?;
     let first = points
         .first()
         .ok_or_else(|| ContinuationError::Invalid("no section crossing from release".into()))?;

@@ -329,6 +329,7 @@ fn point_of(n: &Node, index: usize, step: f64) -> BranchPoint {
         multipliers: [[mu[0].re, mu[0].im], [mu[1].re, mu[1].im]],
         stable: mu[0].norm() < 1.0,
         impacts: n.value.impacts.clone(),
+        stop_impacts: n.value.stop_impacts.clone(),
         complete_chatter: n.value.complete_chatters > 0,
         stick_time: f64::NAN,
         min_impact_speed: n.value.min_impact_speed,

@@ -26,7 +26,7 @@ use super::section_map::MapSetup;
 use super::variational::{DIM, Extended, LinearisedValve, Sensitivity, join, split, start};
 use crate::analysis::bifurcation::Param;
 use crate::analysis::poincare::{AnalysisError, with_section};
-use crate::model::{DomainError, LIFT, PRESSURE, State, VELOCITY, bypass::BypassVerdict, flight};
+use crate::model::{DomainError, LIFT, PRESSURE, State, VELOCITY, bypass::BypassVerdict};
 use crate::sim::{Event, EventKind, HybridModel, Mode, Observer, SimOptions, Simulator};
 
 /// How far below the seat a virtual flight may dip (lift units): far deeper than the dips
@@ -99,8 +99,11 @@ pub struct ItineraryValue {
     pub jac_x: Matrix2<f64>,
     /// The time of the returns.
     pub time: f64,
-    /// Ordinary impacts in each return (the feature's own impact included).
+    /// Ordinary impacts in each return, at the seat and the stop (the feature's own impact
+    /// included).
     pub impacts: Vec<u64>,
+    /// Of those, the impacts at the stop in each return.
+    pub stop_impacts: Vec<u64>,
     /// Every ordinary impact in order: its time and signed incoming velocity.
     pub impact_log: Vec<(f64, f64)>,
     /// Chatter sequences completed (bypass or settle).
@@ -165,6 +168,8 @@ struct Log {
     crossings: Vec<(f64, Extended)>,
     impacts_per_return: Vec<u64>,
     current: u64,
+    stop_impacts_per_return: Vec<u64>,
+    current_stop: u64,
     impacts: Vec<(f64, f64)>,
     chatters: u64,
     other_events: usize,
@@ -178,6 +183,8 @@ impl Observer<DIM> for Log {
         match event.kind {
             EventKind::Impact => {
                 self.current += 1;
+                self.current_stop +=
+                    u64::from(event.side == crate::model::hybrid_model::Side::Upper);
                 self.impacts.push((event.time, event.before[VELOCITY]));
             }
             EventKind::Bypass | EventKind::Settle => self.chatters += 1,
@@ -193,6 +200,8 @@ impl Observer<DIM> for Log {
         self.crossings.push((time, *s));
         self.impacts_per_return.push(self.current);
         self.current = 0;
+        self.stop_impacts_per_return.push(self.current_stop);
+        self.current_stop = 0;
     }
 }
 
@@ -249,7 +258,7 @@ impl MapSetup {
                 "itinerary unknowns {u:?} are not finite"
             )));
         }
-        let model = LinearisedValve::new(setup.params, setup.param)?;
+        let model = setup.linearised()?;
         let y0 = State::<3>::new(u[0], u[1], setup.section);
         let options = with_section(&setup.sim, setup.section);
         let mut log = Log {
@@ -318,7 +327,7 @@ impl MapSetup {
             let t_a = sim.time();
             let s_b = virtual_flight(model, &options, t_a, sim.state(), u[2] - t_a)?;
             let (w, m_b) = split(&s_b);
-            let f_w = flight::flight_field(&setup.params, &w);
+            let f_w = model.valve.flight_field(&w);
             let row =
                 |i: usize, dt: f64| RowVector4::new(m_b[(i, 0)], m_b[(i, 1)], dt, m_b[(i, 3)]);
             let (h_row, g_row, h, g) = match feature.kind {
@@ -379,6 +388,9 @@ impl MapSetup {
                 log.crossings.push((*t, join(&y, &m)));
                 let n = rest_log.impacts_per_return[i] + if i == 0 { carried } else { 0 };
                 log.impacts_per_return.push(n);
+                let at_stop = if i == 0 { log.current_stop } else { 0 };
+                log.stop_impacts_per_return
+                    .push(rest_log.stop_impacts_per_return[i] + at_stop);
             }
             let m_c_total = {
                 let last = rest_log
@@ -401,7 +413,7 @@ impl MapSetup {
         let (time, s) = log.crossings[setup.returns - 1];
         let (y, m) = split(&s);
         // Onto the section: the end varies along the field by the change of the return time.
-        let f = flight::flight_field(&setup.params, &y);
+        let f = model.valve.flight_field(&y);
         let dt = m.row(PRESSURE) * (-1.0 / f[PRESSURE]);
         let ms = m + f * dt;
         let dt_tau = -tau_col[PRESSURE] / f[PRESSURE];
@@ -441,6 +453,7 @@ impl MapSetup {
             jac_x,
             time,
             impacts: log.impacts_per_return,
+            stop_impacts: log.stop_impacts_per_return,
             impact_log: log.impacts,
             complete_chatters: log.chatters,
             min_impact_speed,

@@ -2,6 +2,11 @@
 //! Jacobian: from `(y1, y2, c)` the linearised valve is run through `k` further falling
 //! crossings, and the sensitivity at the last one is projected onto the section (the return time
 //! varies with the start: `∂T = −e3ᵀM / f3`, `M_section = M + f·∂T`).
+//!
+//! A real valve's shape (hydraulics.md §6) is carried along: an orbit that hits the stop
+//! counts those impacts in its itinerary (`impacts` counts both surfaces, `stop_impacts` the
+//! stop's), so a stop contact appearing or disappearing is a change of the impacts per return
+//! like a seat grazing.
 
 use nalgebra::{Matrix2, RowVector3, Vector2};
 use serde::Serialize;
@@ -9,14 +14,19 @@ use serde::Serialize;
 use super::variational::{Extended, LinearisedValve, Sensitivity, split, start};
 use crate::analysis::bifurcation::Param;
 use crate::analysis::poincare::{AnalysisError, with_section};
-use crate::model::{PRESSURE, State, VELOCITY, ValveParams, flight};
-use crate::sim::{Event, EventKind, Mode, Observer, SimOptions, Simulator};
+use crate::analysis::poincare::{ReturnOptions, SectionPoint, section_returns};
+use crate::model::hybrid_model::Side;
+use crate::model::{PRESSURE, ReliefValve, State, VELOCITY, ValveParams, ValveShape};
+use crate::sim::{Event, EventKind, HybridModel, Mode, Observer, SimOptions, Simulator};
 
 /// What the map is and how it is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct MapSetup {
     /// The parameter set (the continuation parameter's value included).
     pub params: ValveParams,
+    /// A real valve's shape (`None`: the thesis valve).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shape: Option<ValveShape>,
     /// The parameter whose derivative is carried.
     pub param: Param,
     /// The section `pressure = section`, falling.
@@ -40,8 +50,10 @@ pub struct MapValue {
     /// The time of the k returns, and its gradient in `(x1, x2, p)`.
     pub time: f64,
     pub time_gradient: RowVector3<f64>,
-    /// Ordinary impacts in each return.
+    /// Ordinary impacts in each return, at the seat and the stop.
     pub impacts: Vec<u64>,
+    /// Of those, the impacts at the stop in each return.
+    pub stop_impacts: Vec<u64>,
     /// Chatter sequences that completed (bypass or settle) in all k returns.
     pub complete_chatters: u64,
     /// The shortest time spent in stick over the returns that stuck (NaN if none stuck).
@@ -57,6 +69,8 @@ struct ReturnRecorder {
     wanted: usize,
     impacts: Vec<u64>,
     current: u64,
+    stop_impacts: Vec<u64>,
+    current_stop: u64,
     chatters: u64,
     chatter_end: Option<f64>,
     min_stick_time: Option<f64>,
@@ -72,6 +86,7 @@ impl Observer<{ super::variational::DIM }> for ReturnRecorder {
         match event.kind {
             EventKind::Impact => {
                 self.current += 1;
+                self.current_stop += u64::from(event.side == Side::Upper);
                 let speed = event.before[VELOCITY].abs();
                 self.min_speed = Some(self.min_speed.map_or(speed, |m| m.min(speed)));
             }
@@ -95,12 +110,17 @@ impl Observer<{ super::variational::DIM }> for ReturnRecorder {
         self.crossings.push((time, *s));
         self.impacts.push(self.current);
         self.current = 0;
+        self.stop_impacts.push(self.current_stop);
+        self.current_stop = 0;
     }
 }
 
 impl MapSetup {
     pub fn validate(&self) -> Result<(), AnalysisError> {
         self.params.validate()?;
+        if let Some(shape) = &self.shape {
+            shape.validate()?;
+        }
         if self.returns == 0 {
             return Err(AnalysisError::Invalid(
                 "the number of returns must be at least 1".into(),
@@ -133,6 +153,37 @@ impl MapSetup {
         self.param.get(&self.params)
     }
 
+    /// The valve of the setup, with its shape.
+    pub fn valve(&self) -> Result<ReliefValve, AnalysisError> {
+        let shape = self.shape.unwrap_or(ValveShape::THESIS);
+        Ok(ReliefValve::with_shape(self.params, shape)?)
+    }
+
+    /// The linearised valve of the setup, with its shape.
+    pub fn linearised(&self) -> Result<LinearisedValve, AnalysisError> {
+        Ok(LinearisedValve::with_shape(
+            self.params,
+            self.shape,
+            self.param,
+        )?)
+    }
+
+    /// The kept crossings of the section from release (as `analysis::poincare::poincare`,
+    /// with the setup's shape).
+    pub fn release_points(
+        &self,
+        returns: &ReturnOptions,
+    ) -> Result<Vec<SectionPoint>, AnalysisError> {
+        let start = State::<3>::from(self.params.release_state());
+        let mut sim = Simulator::new(
+            self.valve()?,
+            0.0,
+            start,
+            with_section(&self.sim, self.section),
+        )?;
+        section_returns(&mut sim, returns)
+    }
+
     /// `P^k(x)` and its derivatives.
     pub fn eval(&self, x: &Vector2<f64>) -> Result<MapValue, AnalysisError> {
         self.validate()?;
@@ -142,7 +193,7 @@ impl MapSetup {
                 x[0], x[1]
             )));
         }
-        let model = LinearisedValve::new(self.params, self.param)?;
+        let model = self.linearised()?;
         let y0 = State::<3>::new(x[0], x[1], self.section);
         let options = with_section(&self.sim, self.section);
         let mut sim = Simulator::new(model, 0.0, start(&y0), options)?;
@@ -168,7 +219,7 @@ impl MapSetup {
         }
         let (time, s) = rec.crossings[self.returns - 1];
         let (y, m) = split(&s);
-        let (point, jac_x, jac_p, time_gradient) = project(&self.params, &y, &m);
+        let (point, jac_x, jac_p, time_gradient) = project(&model, &y, &m);
         Ok(MapValue {
             point,
             jac_x,
@@ -176,6 +227,7 @@ impl MapSetup {
             time,
             time_gradient,
             impacts: rec.impacts,
+            stop_impacts: rec.stop_impacts,
             complete_chatters: rec.chatters,
             min_stick_time: rec.min_stick_time.unwrap_or(f64::NAN),
             min_impact_speed: rec.min_speed.unwrap_or(f64::INFINITY),
@@ -186,11 +238,11 @@ impl MapSetup {
 /// Projects the sensitivity at a falling crossing onto the section: the start varies in
 /// `(y1, y2)` only (columns 0, 1 and the parameter's 3), the end is taken on the section.
 fn project(
-    params: &ValveParams,
+    model: &LinearisedValve,
     y: &State<3>,
     m: &Sensitivity,
 ) -> (Vector2<f64>, Matrix2<f64>, Vector2<f64>, RowVector3<f64>) {
-    let f = flight::flight_field(params, y);
+    let f = model.valve.flight_field(y);
     let dt = m.row(PRESSURE) * (-1.0 / f[PRESSURE]);
     let ms = m + f * dt;
     let jac_x = Matrix2::new(ms[(0, 0)], ms[(0, 1)], ms[(1, 0)], ms[(1, 1)]);

@@ -5,7 +5,7 @@ use nalgebra::{Matrix2, Vector2};
 
 use super::ContinuationError;
 use super::section_map::{MapSetup, MapValue};
-use crate::analysis::poincare::{ReturnOptions, detect_period, poincare};
+use crate::analysis::poincare::{ReturnOptions, detect_period};
 
 /// When a Newton iteration has converged, and how long it may try.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -85,7 +85,7 @@ pub fn attractor(
         samples,
         max_return_time: setup.max_return_time,
     };
-    let points = poincare(&setup.params, &setup.sim, setup.section, &returns)?;
+    let points = setup.release_points(&returns)?;
     let first = points
         .first()
         .ok_or_else(|| ContinuationError::Invalid("no section points kept".into()))?;

@@ -15,13 +15,22 @@
 //! the map, so this is the Jacobian of the bypass and stick as the simulator takes them), and
 //! the release (`h = y3 − δ`, `G = (0, 0, δ)`). Because the trajectory is the simulator's own,
 //! the Jacobian is that of exactly the map the simulator computes.
+//!
+//! A real valve (hydraulics.md §6) carries its shape: the flight Jacobian gains f'(y1)·y3 in
+//! the force and g'(y1) in the flow, and the stop is a second surface with the same events
+//! mirrored: the impact (`h = y1 − y1_max`, `G = (y1, −r_s·y2, y3)`), the end of chatter
+//! against it (`G = (y1_max, 0, y3)`, into the stop's stick field
+//! `(0, 0, β·(q − g(y1_max)·y1_max·√y3))`, which depends on y3), and the release when the
+//! force into the stop falls through zero (`h = (y1_max + δ) − f(y1_max)·y3`). The cap of f
+//! is a kink of a continuous field: no jump.
 
 use nalgebra::{SMatrix, SVector};
 
 use crate::analysis::bifurcation::Param;
+use crate::model::hybrid_model::{Constraints, Switching};
 use crate::model::{
-    DomainError, ReliefValve, State, ValveParams, bypass::BypassVerdict, flight, impact, jacobian,
-    stick,
+    DomainError, ReliefValve, State, ValveParams, ValveShape, bypass::BypassVerdict, impact,
+    jacobian, stick,
 };
 use crate::sim::HybridModel;
 
@@ -85,6 +94,36 @@ fn seat() -> SMatrix<f64, 1, 3> {
     SMatrix::<f64, 1, 3>::new(1.0, 0.0, 0.0)
 }
 
+/// The flight field's Jacobian of a shaped valve at `y`:
+/// `[[0, 1, 0], [f'·y3 − 1, −κ, f], [−β·(g'·y1 + g)·√y3, 0, −β·g·y1/(2·√y3)]]`
+/// (the last entry 0 at `y3 = 0`, where the flow's root has no derivative and the thesis's
+/// Jacobian takes the same limit).
+pub fn shaped_flight_jacobian(
+    p: &ValveParams,
+    shape: &ValveShape,
+    y: &State<3>,
+) -> SMatrix<f64, 3, 3> {
+    let (y1, y3) = (y[0], y[2].max(0.0));
+    let (f, g) = (shape.area_factor(y1), shape.discharge_factor(y1));
+    let root = y3.sqrt();
+    let dflow_dy3 = if root > 0.0 {
+        g * y1 / (2.0 * root)
+    } else {
+        0.0
+    };
+    SMatrix::<f64, 3, 3>::new(
+        0.0,
+        1.0,
+        0.0,
+        shape.area_slope(y1) * y[2] - 1.0,
+        -p.kappa,
+        f,
+        -p.beta * (shape.discharge_slope(y1) * y1 + g) * root,
+        0.0,
+        -p.beta * dflow_dy3,
+    )
+}
+
 impl LinearisedValve {
     pub fn new(params: ValveParams, param: Param) -> Result<Self, DomainError> {
         Ok(Self {
@@ -93,14 +132,50 @@ impl LinearisedValve {
         })
     }
 
+    /// A real valve (its shape validated; the thesis shape is the thesis valve).
+    pub fn with_shape(
+        params: ValveParams,
+        shape: Option<ValveShape>,
+        param: Param,
+    ) -> Result<Self, DomainError> {
+        Ok(Self {
+            valve: ReliefValve::with_shape(params, shape.unwrap_or(ValveShape::THESIS))?,
+            param,
+        })
+    }
+
     fn params(&self) -> &ValveParams {
         &self.valve.params
+    }
+
+    /// The flight field's Jacobian at `y`.
+    fn flight_jacobian(&self, y: &State<3>) -> SMatrix<f64, 3, 3> {
+        match &self.valve.shape {
+            None => jacobian::flight_field_jacobian(self.params(), y).wrt_state,
+            Some(shape) => shaped_flight_jacobian(self.params(), shape, y),
+        }
+    }
+
+    /// The stop's stick field `(0, 0, β·(q − g_m·y_m·√y3))` and its Jacobian (y3 alone).
+    fn stop_stick(&self, y: &State<3>) -> (State<3>, SMatrix<f64, 3, 3>) {
+        let field = self.valve.upper_stick_field(y);
+        let mut j = SMatrix::<f64, 3, 3>::zeros();
+        if let Some(shape) = &self.valve.shape {
+            let y_m = shape.max_lift;
+            let root = y[2].max(0.0).sqrt();
+            if root > 0.0 {
+                j[(2, 2)] = -self.params().beta * shape.discharge_factor(y_m) * y_m / (2.0 * root);
+            }
+        }
+        (field, j)
     }
 
     /// `∂f/∂p` of the flight field.
     fn flight_dp(&self, y: &State<3>) -> State<3> {
         let p = self.params();
         match self.param {
+            // q enters only y3' = β·(q − flow), with or without a shape.
+            Param::Q if self.valve.shape.is_some() => State::<3>::new(0.0, 0.0, p.beta),
             Param::Q => jacobian::flight_field_jacobian(p, y).wrt_q,
             Param::Delta => State::<3>::new(0.0, -1.0, 0.0),
             Param::Kappa => State::<3>::new(0.0, -y[1], 0.0),
@@ -131,7 +206,7 @@ impl LinearisedValve {
             dh_dp: 0.0,
             dg_dy,
             dg_dp,
-            before: flight::flight_field(self.params(), &y),
+            before: self.valve.flight_field(&y),
             after,
         };
         join(&y_after, &jump.apply(&m))
@@ -141,11 +216,18 @@ impl LinearisedValve {
 impl HybridModel<DIM> for LinearisedValve {
     fn flight_field(&self, s: &Extended) -> Extended {
         let (y, m) = split(s);
-        let p = self.params();
-        let mut dm = jacobian::flight_field_jacobian(p, &y).wrt_state * m;
+        let mut dm = self.flight_jacobian(&y) * m;
         let mut last = dm.column_mut(3);
         last += self.flight_dp(&y);
-        join(&flight::flight_field(p, &y), &dm)
+        join(&self.valve.flight_field(&y), &dm)
+    }
+
+    fn constraints(&self) -> Constraints {
+        self.valve.constraints()
+    }
+
+    fn switching(&self) -> Switching {
+        self.valve.switching()
     }
 
     fn stick_field(&self, _s: &Extended) -> Extended {
@@ -155,7 +237,7 @@ impl HybridModel<DIM> for LinearisedValve {
     }
 
     fn acceleration(&self, s: &Extended) -> f64 {
-        flight::acceleration(self.params(), &split(s).0)
+        self.valve.acceleration(&split(s).0)
     }
 
     fn impact(&self, s: &Extended) -> Extended {
@@ -167,8 +249,72 @@ impl HybridModel<DIM> for LinearisedValve {
             Param::R => State::<3>::new(0.0, -y[1], 0.0),
             Param::Q | Param::Delta | Param::Kappa => State::<3>::zeros(),
         };
-        let after = flight::flight_field(self.params(), &y_after);
+        let after = self.valve.flight_field(&y_after);
         self.seat_event(s, y_after, dg_dy, dg_dp, after)
+    }
+
+    fn upper_impact(&self, s: &Extended) -> Extended {
+        let y = split(s).0;
+        let y_after = self.valve.upper_impact(&y);
+        let r_s = self.valve.shape().stop_restitution;
+        let dg_dy = SMatrix::<f64, 3, 3>::from_diagonal(&State::<3>::new(1.0, -r_s, 1.0));
+        // The continuation parameters (q, δ, κ, the seat's r) do not enter the stop's reset;
+        // h = y1 − y1_max has the seat's gradient.
+        let after = self.valve.flight_field(&y_after);
+        self.seat_event(s, y_after, dg_dy, State::<3>::zeros(), after)
+    }
+
+    fn upper_bypass(&self, s: &Extended) -> BypassVerdict<DIM> {
+        match self.valve.upper_bypass(&split(s).0) {
+            BypassVerdict::Apply(b) => BypassVerdict::Apply(crate::model::bypass::Bypass {
+                chatter_time: b.chatter_time,
+                end_state: join(&b.end_state, &Sensitivity::zeros()),
+            }),
+            BypassVerdict::NotAccumulating => BypassVerdict::NotAccumulating,
+            BypassVerdict::WouldLeave => BypassVerdict::WouldLeave,
+            BypassVerdict::NotConverged { difference } => {
+                BypassVerdict::NotConverged { difference }
+            }
+        }
+    }
+
+    fn upper_stick_state(&self, s: &Extended) -> Extended {
+        let y = split(s).0;
+        let y_after = self.valve.upper_stick_state(&y);
+        let dg_dy = SMatrix::<f64, 3, 3>::from_diagonal(&State::<3>::new(0.0, 0.0, 1.0));
+        let after = self.stop_stick(&y_after).0;
+        self.seat_event(s, y_after, dg_dy, State::<3>::zeros(), after)
+    }
+
+    fn upper_stick_field(&self, s: &Extended) -> Extended {
+        let (y, m) = split(s);
+        let (field, j) = self.stop_stick(&y);
+        let mut dm = j * m;
+        if self.param == Param::Q {
+            dm[(2, 3)] += self.params().beta;
+        }
+        join(&field, &dm)
+    }
+
+    fn upper_release_indicator(&self, s: &Extended) -> f64 {
+        self.valve.upper_release_indicator(&split(s).0)
+    }
+
+    fn upper_release_state(&self, s: &Extended) -> Extended {
+        let (y, m) = split(s);
+        let y_after = self.valve.upper_release_state(&y);
+        let f_m = self.valve.shape().area_factor(self.valve.shape().max_lift);
+        let is_delta = if self.param == Param::Delta { 1.0 } else { 0.0 };
+        let jump = Saltation {
+            // h = (y1_max + δ) − f(y1_max)·y3, the force into the stop with its sign turned.
+            dh_dy: SMatrix::<f64, 1, 3>::new(0.0, 0.0, -f_m),
+            dh_dp: is_delta,
+            dg_dy: SMatrix::<f64, 3, 3>::from_diagonal(&State::<3>::new(0.0, 0.0, 1.0)),
+            dg_dp: State::<3>::zeros(),
+            before: self.stop_stick(&y).0,
+            after: self.valve.flight_field(&y_after),
+        };
+        join(&y_after, &jump.apply(&m))
     }
 
     fn bypass(&self, s: &Extended) -> BypassVerdict<DIM> {
@@ -209,7 +355,7 @@ impl HybridModel<DIM> for LinearisedValve {
             dg_dy: SMatrix::<f64, 3, 3>::zeros(),
             dg_dp: State::<3>::new(0.0, 0.0, is_delta),
             before: stick::stick_field(p),
-            after: flight::flight_field(p, &y_after),
+            after: self.valve.flight_field(&y_after),
         };
         join(&y_after, &jump.apply(&m))
     }

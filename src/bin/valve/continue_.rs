@@ -234,6 +234,7 @@ pub fn branches(args: &ContinueArgs) -> CliResult<Vec<Branch>> {
     let settings = settings(args)?;
     let mut setup = MapSetup {
         params: base,
+        shape: None,
         param,
         section: args.section,
         returns: 1,
@@ -453,6 +454,7 @@ fn run_two_param(args: &ContinueArgs, curve: CurveArg) -> CliResult {
     let values = linspace(a, b, args.n);
     let setup = MapSetup {
         params: base,
+        shape: None,
         param: Param::Q,
         section: args.section,
         returns: 1,
