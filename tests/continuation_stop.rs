@@ -161,30 +161,56 @@ fn the_map_jacobian_with_stop_impacts_matches_its_differences() {
     }
 }
 
+/// Whether the valve's own attractor at `q` (after 300 returns from release) strikes the stop.
+fn attractor_strikes_the_stop(q: f64) -> bool {
+    let (x, _) = attractor(&setup(q), 300, 8, 1e-7, 8).unwrap();
+    simulated_return(q, x).2 > 0
+}
+
 #[test]
-fn where_the_orbit_leaves_the_stop_the_branch_locates_the_change() {
-    // Below q ≈ 1.17 (dimensionless) the orbit no longer reaches the stop (at 0.94 its lift
-    // peaks at 0.73): the stop impact disappears through a grazing of the stop.
+fn towards_the_stop_s_grazing_the_branch_ends_where_the_valve_stops_reaching_it() {
+    // Below q ≈ 1.134 the orbit no longer reaches the stop (at q = 0.94 its lift peaks at
+    // 0.73). Approaching that grazing from above, the stop impact's speed falls to 0, the
+    // saltation (∝ 1/speed) grows without bound, a multiplier passes through −1 on its way
+    // (located as a period doubling) and the corrector loses the branch at the grazing: the
+    // plain branch does not cross a stop grazing (the itineraries across a grazing are the
+    // seat's only). Where it ends is checked against the grazing found by simulation.
     let (from, to) = (1.25, 0.9);
     let s = setup(from);
     let (x0, _) = attractor(&s, 200, 8, 1e-7, 4).unwrap();
     let start = fixed_point(&s, x0, &NewtonOptions::default()).unwrap();
     let b = continue_branch(&s, &start, &Settings::for_interval(from, to), None).unwrap();
-    let grazing = b
+    assert!(matches!(b.stop, Stop::Failed { .. }), "{:?}", b.stop);
+    let (first, last) = (&b.points[0], b.points.last().unwrap());
+    assert_eq!(last.stop_impacts, vec![1]);
+    // The grazing by bisection on the valve's own attractor.
+    let (mut lo, mut hi) = (1.1, 1.2);
+    assert!(!attractor_strikes_the_stop(lo) && attractor_strikes_the_stop(hi));
+    while hi - lo > 1e-7 {
+        let mid = 0.5 * (lo + hi);
+        if attractor_strikes_the_stop(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let pd = b
         .special
         .iter()
-        .find(|p| p.kind == SpecialKind::Grazing)
-        .unwrap_or_else(|| panic!("no grazing: {:?}, stop {:?}", b.special, b.stop));
+        .find(|p| p.kind == SpecialKind::PeriodDoubling);
     println!(
-        "grazing of the stop at q = {} (bracket {:?}, located {}): {}",
-        grazing.value, grazing.bracket, grazing.located, grazing.detail
+        "branch from q = {from}: lost at q = {} (slowest impact {:e}, at the start {:e}); \
+         the valve's attractor stops striking the stop in [{lo}, {hi}]; period doubling at {:?}; {:?}",
+        last.value,
+        last.min_impact_speed,
+        first.min_impact_speed,
+        pd.map(|p| p.value),
+        b.stop
     );
-    assert!(grazing.value < 1.25 && grazing.value > 0.94);
-    assert_eq!(grazing.point.stop_impacts, vec![1]);
-    // Just below it the valve's own orbit has no stop impact.
-    let below = grazing.bracket[0].min(grazing.bracket[1]) - 1e-4;
-    let sb = setup(below);
-    let (x, _) = attractor(&sb, 300, 8, 1e-7, 4).unwrap();
-    let (_, _, stop) = simulated_return(below, x);
-    assert_eq!(stop, 0, "q = {below}");
+    assert!(
+        (last.value - hi).abs() < 1e-4,
+        "lost at {} vs the grazing in [{lo}, {hi}]",
+        last.value
+    );
+    assert!(last.min_impact_speed < 0.1 * first.min_impact_speed);
 }
