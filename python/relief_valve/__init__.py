@@ -58,7 +58,7 @@ from ._analysis import (
 )
 from ._fmu import fmu_path
 from ._si import MAX_CHARACTERISTIC_POINTS, SI_KEYS, SiValve, characteristic, si_valve
-from ._maps import REGIME_KINDS, RegimeMap, regime_chunk, regime_map
+from ._maps import REGIME_KINDS, SI_AXES, RegimeMap, SiRegimeMap, regime_chunk, regime_map, si_regime_map
 from ._options import MAX_POINTS_UNFORCED, THESIS_SECTION, Params, RegimeOptions, Solver
 
 __version__: str = _native.__version__
@@ -101,5 +101,8 @@ __all__ = [
     "regime",
     "regime_map",
     "regime_chunk",
+    "SiRegimeMap",
+    "si_regime_map",
+    "SI_AXES",
     "fmu_path",
 ]

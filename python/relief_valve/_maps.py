@@ -4,13 +4,18 @@ The grid's points are numbered row by row (x fastest) and cut into chunks whose 
 only on the number of points (the same cut as ``valve regimes``). Every point is classified on
 its own, so the Dask map equals the local one bit for bit, whichever worker ran which chunk and
 however often a chunk was recomputed after a worker died.
+
+The SI plane (``si_regime_map``) maps the valve of an SI parameter file over pump flow (m³/s)
+and set pressure (Pa), each point through the exact scaling onto the dimensionless model (its
+shape included), with the same chunks and backends: it equals ``valve regimes --params FILE
+--x flow --y set_pressure`` bit for bit.
 """
 
 from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
-from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, ClassVar, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -137,17 +142,30 @@ class RegimeMap:
     backend: str = "local"
     wall_time_s: float = field(default=float("nan"), compare=False)
 
+    #: The per-point columns besides ``error``, in their order.
+    _column_names: ClassVar[Tuple[str, ...]] = _COLUMNS
+
+    def _checked_spec(self, spec: Any) -> Dict[str, Any]:
+        return checked_spec(spec)
+
+    def _axes(self) -> Tuple[List[float], List[float]]:
+        return _native.regime_map_axes(self.spec)
+
+    def _labels(self) -> Tuple[str, str, str]:
+        """The x and y axis labels and the title of a figure."""
+        ny, nx = self.code.shape
+        return self.x_name, self.y_name, f"Regimes from release, {nx} × {ny} points"
+
     def __post_init__(self) -> None:
-        self.spec = checked_spec(self.spec)
-        xs, ys = _native.regime_map_axes(self.spec)
+        self.spec = self._checked_spec(self.spec)
+        xs, ys = self._axes()
         shape = (len(ys), len(xs))
+        dtypes = {"code": np.uint8, "period": np.uint32, "impacts": np.uint64, "distinct_points": np.uint32,
+                  "stop_impacts": np.uint64}
         for name, dtype, want in (
             ("x", np.float64, (len(xs),)),
             ("y", np.float64, (len(ys),)),
-            ("code", np.uint8, shape),
-            ("period", np.uint32, shape),
-            ("impacts", np.uint64, shape),
-            ("distinct_points", np.uint32, shape),
+            *((c, dtypes[c], shape) for c in self._column_names),
             ("error", np.object_, shape),
         ):
             a = getattr(self, name)
@@ -180,12 +198,13 @@ class RegimeMap:
         same = lambda a, b: a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
         return (
             self.spec == other.spec
-            and all(same(getattr(self, c), getattr(other, c)) for c in _COLUMNS + ("x", "y"))
+            and type(self) is type(other)
+            and all(same(getattr(self, c), getattr(other, c)) for c in self._column_names + ("x", "y"))
             and list(self.error.ravel()) == list(other.error.ravel())
         )
 
     def _columns(self) -> Dict[str, Any]:
-        cols: Dict[str, Any] = {c: getattr(self, c).tobytes() for c in _COLUMNS}
+        cols: Dict[str, Any] = {c: getattr(self, c).tobytes() for c in self._column_names}
         cols["error"] = list(self.error.ravel())
         return cols
 
@@ -223,6 +242,7 @@ class RegimeMap:
                 ("kind", "U20"),
                 ("period", "<u4"),
                 ("impacts", "<u8"),
+                *((("stop_impacts", "<u8"),) if "stop_impacts" in self._column_names else ()),
                 ("distinct_points", "<u4"),
                 ("error", object),
             ],
@@ -230,7 +250,7 @@ class RegimeMap:
         t["ix"], t["iy"] = ix, iy
         t[self.x_name], t[self.y_name] = self.x[ix], self.y[iy]
         t["code"], t["kind"] = self.code.ravel(), self.kind.ravel()
-        for c in ("period", "impacts", "distinct_points", "error"):
+        for c in self._column_names[1:] + ("error",):
             t[c] = getattr(self, c).ravel()
         return t
 
@@ -293,10 +313,10 @@ class RegimeMap:
             cx, cy = zip(*curve)
             (line,) = ax.plot(cx, cy, "o-", color="black", mfc="white", lw=2, label=label or "curve")
             handles.append(line)
-        ax.set_xlabel(self.x_name)
-        ax.set_ylabel(self.y_name)
-        ny, nx = self.code.shape
-        ax.set_title(f"Regimes from release, {nx} × {ny} points")
+        x_label, y_label, title = self._labels()
+        ax.set_xlabel(x_label)
+        ax.set_ylabel(y_label)
+        ax.set_title(title)
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
         fig.tight_layout()
         fig.savefig(path, dpi=dpi)
@@ -324,13 +344,20 @@ def _edges(v: np.ndarray) -> np.ndarray:
     return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
 
 
-def _assemble(spec: Dict[str, Any], parts: Sequence[Dict[str, np.ndarray]], backend: str, wall: float) -> RegimeMap:
-    xs, ys = _native.regime_map_axes(spec)
+def _assemble(
+    spec: Dict[str, Any],
+    parts: Sequence[Dict[str, np.ndarray]],
+    backend: str,
+    wall: float,
+    cls: type = RegimeMap,
+    axes: Callable[[Dict[str, Any]], Tuple[List[float], List[float]]] = _native.regime_map_axes,
+) -> Any:
+    xs, ys = axes(spec)
     shape = (len(ys), len(xs))
     cols = {
-        c: np.concatenate([p[c] for p in parts]).reshape(shape) for c in _COLUMNS + ("error",)
+        c: np.concatenate([p[c] for p in parts]).reshape(shape) for c in cls._column_names + ("error",)
     }
-    return RegimeMap(
+    return cls(
         spec=spec,
         x=np.array(xs, dtype=np.float64),
         y=np.array(ys, dtype=np.float64),
@@ -340,9 +367,17 @@ def _assemble(spec: Dict[str, Any], parts: Sequence[Dict[str, np.ndarray]], back
     )
 
 
-def _dask_parts(spec: Dict[str, Any], client: Any, total: int, progress: Optional[Progress]) -> List[Dict[str, np.ndarray]]:
+def _dask_parts(
+    spec: Dict[str, Any],
+    client: Any,
+    total: int,
+    progress: Optional[Progress],
+    task: Callable[..., Dict[str, np.ndarray]] = None,  # type: ignore[assignment]
+    name: str = "relief-valve-regimes",
+) -> List[Dict[str, np.ndarray]]:
     from distributed import as_completed
 
+    task = regime_chunk if task is None else task
     chunks = _native.chunk_ranges(total)
     # Pure tasks with keys from the spec: a lost result is recomputed by the scheduler from
     # the same inputs, and a resubmitted map reuses what is still in memory.
@@ -350,7 +385,7 @@ def _dask_parts(spec: Dict[str, Any], client: Any, total: int, progress: Optiona
 
     token = tokenize(spec)
     futures = [
-        client.submit(regime_chunk, spec, a, b, key=f"relief-valve-regimes-{token}-{a}")
+        client.submit(task, spec, a, b, key=f"{name}-{token}-{a}")
         for a, b in chunks
     ]
     sizes = {f.key: b - a for f, (a, b) in zip(futures, chunks)}
@@ -423,3 +458,189 @@ def regime_map(
         parts = _dask_parts(spec, client, total, progress)
     return _assemble(spec, parts, backend, time.perf_counter() - started)
 
+
+
+# ---------------------------------------------------------------------------------------
+# The SI plane: flow × set pressure of an SI valve (hydraulics.md §1, §6).
+
+#: The quantities of the SI plane's axes, with their units.
+SI_AXES: Dict[str, str] = {"flow": "m3/s", "set_pressure": "Pa"}
+_SI_LABELS = {"flow": "pump flow Q (m³/s)", "set_pressure": "set pressure p_set (Pa)"}
+_SI_SPEC_KEYS = ("valve", "x", "y", "solver", "regime")
+
+
+def _si_axis(name: str, a: Any) -> Tuple[str, float, float, int]:
+    """One SI axis, checked for types and size (the library checks its range)."""
+    quantity = lambda k, v: _args.text(k, v, tuple(SI_AXES))  # noqa: E731
+    n = lambda k, v: _args.count(k, v, 0, _args.MAX_MAP_POINTS)  # noqa: E731
+    return _args.pair(name, a, (quantity, _args.real, _args.real, n))  # type: ignore[return-value]
+
+
+def _si_spec(
+    valve: Tuple[str, bool], x: Any, y: Any, solver: Optional[Solver], options: Optional[RegimeOptions],
+    where: str = "",
+) -> Dict[str, Any]:
+    """The plain-value spec of an SI map; ``valve`` is the file's text and whether it is JSON
+    (the library checks the text when it builds the plane)."""
+    spec = {
+        "valve": valve,
+        "x": _si_axis(f"{where}x", x),
+        "y": _si_axis(f"{where}y", y),
+        "solver": solver_dict(solver),
+        "regime": regime_dict(options),
+    }
+    points = spec["x"][3] * spec["y"][3]
+    if points > _args.MAX_MAP_POINTS:
+        raise _args.outside(
+            f"{where}x[3] × {where}y[3]", points, f"points <= {_args.MAX_MAP_POINTS:.0e}", "the arrays and tasks of a map"
+        )
+    return spec
+
+
+def checked_si_spec(spec: Any) -> Dict[str, Any]:
+    """An SI map's spec as ``_si_spec`` makes it, from anything a caller passes."""
+    d = _args.fields("spec", spec, _SI_SPEC_KEYS)
+    missing = [k for k in _SI_SPEC_KEYS if k not in d]
+    if missing:
+        raise ValueError(f"spec has no {', '.join(map(repr, missing))}: the keys are {', '.join(_SI_SPEC_KEYS)}")
+    valve = d["valve"]
+    if not (isinstance(valve, (tuple, list)) and len(valve) == 2 and isinstance(valve[0], str)
+            and isinstance(valve[1], bool)):
+        raise _args.wrong_type("spec['valve']", "a (file text, is JSON) pair", valve)
+    parts = []
+    for key, cls in (("solver", Solver), ("regime", RegimeOptions)):
+        name = f"spec[{key!r}]"
+        values = _args.fields(name, d[key], [f.name for f in dataclasses.fields(cls)])
+        with _args.about(name):
+            parts.append(cls(**values))
+    return _si_spec((valve[0], valve[1]), d["x"], d["y"], *parts, where="spec: ")
+
+
+def _si_blame(spec: Dict[str, Any], message: str) -> str:
+    """The library's message, prefixed with the axis whose quantity (or range) it is about."""
+    for name in ("x", "y"):
+        q = spec[name][0]
+        if message.startswith(f"{q} = ") or message.startswith(f"the {q} "):
+            return _args.blame(name, message)
+    return message
+
+
+def _check_si_map(spec: Dict[str, Any], force: bool) -> int:
+    try:
+        return _native.check_si_regime_map(spec, force)
+    except ValueError as e:
+        raise ValueError(_si_blame(spec, str(e))) from None
+
+
+def si_regime_chunk(spec: Dict[str, Any], start: int, stop: int) -> Dict[str, np.ndarray]:
+    """The regimes of points ``start:stop`` of an SI map (one task; releases the GIL)."""
+    spec = checked_si_spec(spec)
+    points = spec["x"][3] * spec["y"][3]
+    start = _args.count("start", start, 0, points)
+    stop = _args.count("stop", stop, start, points)
+    try:
+        return _arrays(_native.si_regime_chunk(spec, start, stop))
+    except ValueError as e:
+        raise ValueError(_si_blame(spec, str(e))) from None
+
+
+@dataclass
+class SiRegimeMap(RegimeMap):
+    """A regime map of the SI plane: as :class:`RegimeMap`, ``x`` and ``y`` in SI units (flow
+    m³/s, set pressure Pa), with ``stop_impacts`` (uint64, impacts on the lift stop per
+    period, or over the kept returns) beside ``impacts`` (the seat's)."""
+
+    stop_impacts: np.ndarray = field(default=None)  # type: ignore[assignment]
+
+    _column_names: ClassVar[Tuple[str, ...]] = _COLUMNS[:3] + ("stop_impacts",) + _COLUMNS[3:]
+
+    def _checked_spec(self, spec: Any) -> Dict[str, Any]:
+        return checked_si_spec(spec)
+
+    def _axes(self) -> Tuple[List[float], List[float]]:
+        return _native.si_regime_map_axes(self.spec)
+
+    def _labels(self) -> Tuple[str, str, str]:
+        ny, nx = self.code.shape
+        return (_SI_LABELS[self.x_name], _SI_LABELS[self.y_name],
+                f"Regimes from release (SI valve), {nx} × {ny} points")
+
+    def border_curve(self, n: int = 9) -> List[Dict[str, Any]]:
+        """Not of the SI plane: the border orbit is a curve of the dimensionless (q, δ) plane."""
+        raise ValueError("border_curve is of the dimensionless (q, delta) plane, not of the SI plane")
+
+    def to_csv(self, path: Optional[str] = None) -> str:
+        """The CSV ``valve regimes --params FILE --x flow --y set_pressure --output`` writes:
+        also ``stop_impacts`` and each point's ``kappa, delta, beta, q, y1_max``."""
+        path = _args.path("path", path)
+        text = _native.si_regime_map_csv(self.spec, self._columns())
+        if path is not None:
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(text)
+        return text
+
+    def to_svg(  # type: ignore[override]
+        self, path: Optional[str] = None
+    ) -> str:
+        """The SVG map with a legend (as ``valve regimes --params --plot``)."""
+        path = _args.path("path", path)
+        svg = _native.si_regime_map_svg(self.spec, self._columns())
+        if path is not None:
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(svg)
+        return svg
+
+
+def si_regime_map(
+    valve: Any,
+    x: Axis,
+    y: Axis,
+    *,
+    options: Optional[RegimeOptions] = None,
+    solver: Optional[Solver] = None,
+    backend: str = "local",
+    client: Any = None,
+    force: bool = False,
+    progress: Optional[Progress] = None,
+) -> SiRegimeMap:
+    """The regime of every point of the SI plane of ``valve`` (an :class:`SiValve`, from
+    :func:`si_valve`): each axis is ``(quantity, first, last, n)`` with the quantity
+    ``"flow"`` (the pump flow into the valve's volume, m³/s) or ``"set_pressure"`` (Pa); the
+    file's own pump flow and set pressure are replaced by the axes'. Each point is mapped by
+    the exact scaling (hydraulics.md §2, x_ref = x0/10) onto the dimensionless model, its
+    shape included, and classified there, from release: the map of ``valve regimes --params
+    FILE --x flow --y set_pressure``, bit for bit, on either backend (as :func:`regime_map`).
+    Bad input (a flow that is not positive, a reversed or empty range, a value out of its
+    domain, an initial state in the file, a grid too large without ``force``) raises
+    ``ValueError`` naming the axis, the quantity, its value and unit, before any point is
+    simulated."""
+    import time
+
+    from ._si import SiValve
+
+    valve = _args.instance("valve", valve, SiValve, optional=False)
+    spec = _si_spec((valve.text, bool(valve.is_json)), x, y, solver, options)
+    backend = _args.text("backend", backend, ("local", "dask"))
+    force = _args.flag("force", force)
+    progress = _args.callback("progress", progress)
+    points = spec["x"][3] * spec["y"][3]
+    if backend == "local":
+        if client is not None:
+            raise ValueError('client has no effect with backend "local": pass backend="dask" to use it')
+        _args.returns_budget("x[3] × y[3]", points, _returns_of(spec), _args.MAX_RETURNS_ONE_MACHINE, "on one machine")
+        total = _check_si_map(spec, force)
+        started = time.perf_counter()
+        callback = None if progress is None else (lambda done: progress(done, total))
+        parts = [_arrays(_native.si_regime_map(spec, force, callback))]
+    else:
+        if force:
+            raise ValueError('force has no effect with backend "dask": the point limit is for one machine only')
+        from distributed import Client
+
+        if not isinstance(client, Client):
+            raise _args.wrong_type("client", 'a distributed.Client with backend "dask"', client)
+        _args.returns_budget("x[3] × y[3]", points, _returns_of(spec), _args.MAX_RETURNS_CLUSTER, "on a cluster")
+        total = _check_si_map(spec, True)
+        started = time.perf_counter()
+        parts = _dask_parts(spec, client, total, progress, si_regime_chunk, "relief-valve-si-regimes")
+    return _assemble(spec, parts, backend, time.perf_counter() - started, SiRegimeMap, _native.si_regime_map_axes)

@@ -12,6 +12,7 @@
 )]
 
 mod convert;
+mod maps_si;
 mod si;
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -796,5 +797,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(regime_map, m)?)?;
     m.add_function(wrap_pyfunction!(regime_map_csv, m)?)?;
     m.add_function(wrap_pyfunction!(regime_map_svg, m)?)?;
+    maps_si::register(m)?;
     Ok(())
 }

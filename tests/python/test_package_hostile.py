@@ -22,6 +22,9 @@ NAN, INF = float("nan"), float("inf")
 S6_VALVE = rv.si_valve(pathlib.Path(__file__).resolve().parents[2] / "docs" / "figures" / "characteristic-s6.toml")
 TYPE = rv.ArgumentTypeError
 
+# A small SI map of the §6 valve (4 points).
+SI_SMALL = (("flow", 0.01, 0.02, 2), ("set_pressure", 2.5e5, 3e5, 2))
+
 # A small map, cheap to compute (12 points, a few returns each), for the methods of RegimeMap.
 SMALL = dict(x=("q", 0.016, 0.024, 4), y=("delta", 9.5, 10.5, 3), options=rv.RegimeOptions(transient=4, samples=4, max_period=2))
 
@@ -138,6 +141,18 @@ ARGUMENTS = [
      [(v, TYPE, r"spec must be a dict, not") for v in (None, 1, "spec", [("x", 1)])]),
     ("regime_chunk", "start", lambda v: rv.regime_chunk(spec_of_small(), v, 12), count_kind(0, 12)),
     ("regime_chunk", "stop", lambda v: rv.regime_chunk(spec_of_small(), 0, v), count_kind(0, 12)),
+    # The SI plane (issue 19), of the §6 valve.
+    ("si_regime_map", "valve", lambda v: rv.si_regime_map(v, *SI_SMALL), object_kind("SiValve")),
+    ("si_regime_map", "x", lambda v: rv.si_regime_map(S6_VALVE, ("flow", 0.01, v, 2), SI_SMALL[1]), real_kind()),
+    ("si_regime_map", "y", lambda v: rv.si_regime_map(S6_VALVE, SI_SMALL[0], ("set_pressure", 2.5e5, 3e5, v)),
+     count_kind(0, 10**7)),
+    ("si_regime_map", "options", lambda v: rv.si_regime_map(S6_VALVE, *SI_SMALL, options=v), object_kind("RegimeOptions")),
+    ("si_regime_map", "solver", lambda v: rv.si_regime_map(S6_VALVE, *SI_SMALL, solver=v), object_kind("Solver")),
+    ("si_regime_map", "backend", lambda v: rv.si_regime_map(S6_VALVE, *SI_SMALL, backend=v), text_kind(["Dask", "spark"])),
+    ("si_regime_map", "client", lambda v: rv.si_regime_map(S6_VALVE, *SI_SMALL, backend="dask", client=v),
+     [(v, TYPE, r"must be a distributed\.Client") for v in (None, 1, "tcp://127.0.0.1:8786", object())]),
+    ("si_regime_map", "force", lambda v: rv.si_regime_map(S6_VALVE, *SI_SMALL, force=v), FLAG),
+    ("si_regime_map", "progress", lambda v: rv.si_regime_map(S6_VALVE, *SI_SMALL, progress=v), CALLBACK),
     ("fmu_path", "fmi_version", lambda v: rv.fmu_path(v), count_kind(2, 3) + [(True, TYPE, "must be an integer")]),
     ("fmu_path", "model", lambda v: rv.fmu_path(2, v), [(v, TYPE, r"must be a str, not") for v in (None, 1, b"x")]),
 ] + [
@@ -439,11 +454,12 @@ def test_numbers_in_messages_are_short():
 
 CONSTANTS = {"__version__", "THESIS_SECTION", "MAX_POINTS_UNFORCED", "EVENT_KINDS", "REGIME_KINDS", "MAX_TIME",
              "MAX_ROWS", "MAX_RETURNS", "MAX_REGIME_SAMPLES", "MAX_RETURNS_ONE_MACHINE", "MAX_RETURNS_CLUSTER",
-             "MAX_MAP_POINTS", "MAX_DPI", "MODES", "SURFACES", "SI_KEYS", "MAX_CHARACTERISTIC_POINTS"}
+             "MAX_MAP_POINTS", "MAX_DPI", "MODES", "SURFACES", "SI_KEYS", "MAX_CHARACTERISTIC_POINTS",
+             "SI_AXES"}
 # Results the package returns (plain records it builds), and its exception.
 RESULTS = {"Trajectory", "Bifurcation", "Regime", "ArgumentTypeError", "SiValve"}
 # RegimeMap's fields are checked as a whole (test_a_regime_map_checks_its_arrays_and_spec_when_built).
-BUILT_AS_A_WHOLE = {"RegimeMap"}
+BUILT_AS_A_WHOLE = {"RegimeMap", "SiRegimeMap"}
 
 
 def _covered():
