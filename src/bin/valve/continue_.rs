@@ -1,6 +1,9 @@
 //! `valve continue`: pseudo-arclength continuation of the periodic orbit found at `--from`, with
 //! Floquet multipliers and special points; the branch file (CSV), a plot and a JSON summary (or,
-//! with `--json`, the special points alone).
+//! with `--json`, the special points alone). With `--params FILE` the valve is an SI
+//! parameter file's (its groups and a real valve's shape, hydraulics.md §6), `--from`/`--to`
+//! still in model units: an orbit that strikes the lift stop counts those impacts in its
+//! itinerary (the branch file's `stop_impacts` column).
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -21,13 +24,14 @@ use relief_valve::analysis::poincare::THESIS_SECTION;
 
 use crate::bifurcation::ParamArg;
 use relief_valve::analysis::poincare::ReturnOptions;
+use relief_valve::hydraulics::scaling::to_dimensionless_valve;
 use relief_valve::limits::{MAX_VALUES, readable};
-use relief_valve::model::ValveParams;
 use relief_valve::model::params::SCALE_LIMIT;
+use relief_valve::model::{ValveParams, ValveShape};
 
 use crate::common::{
-    CliError, CliResult, ModelArgs, SolverArgs, analysis_value, bounded, count, domain, finite,
-    flagged, run_time, write_text,
+    CliError, CliResult, ModelArgs, SiFile, SolverArgs, analysis_value, bounded, count, domain,
+    finite, flagged, run_time, write_text,
 };
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -121,6 +125,11 @@ pub struct ContinueArgs {
     /// Values of the second parameter (evenly spaced, ends included).
     #[arg(long, default_value_t = 11)]
     pub n: usize,
+    /// An SI parameter file (TOML, or JSON by its .json name): the valve's groups and a real
+    /// valve's shape (max_lift, ...) instead of the model flags; --from, --to and the section
+    /// stay in model units (`valve scale --params FILE` prints the groups).
+    #[arg(long, conflicts_with_all = ["q", "delta", "r", "kappa", "beta", "eps", "two_param"])]
+    pub params: Option<PathBuf>,
 
     #[command(flatten)]
     pub model: ModelArgs,
@@ -204,6 +213,20 @@ fn at(base: &ValveParams, param: Param, flag: &str, v: f64) -> CliResult<ValvePa
     Ok(p)
 }
 
+/// The model's parameters and shape: the model flags', or an SI parameter file's groups and
+/// shape.
+fn model(args: &ContinueArgs) -> CliResult<(ValveParams, Option<ValveShape>)> {
+    match &args.params {
+        None => Ok((args.model.params()?, None)),
+        Some(path) => {
+            let (vv, pump_flow) = SiFile::read(path)?.volume_valve()?;
+            let (valve, _) = to_dimensionless_valve(&vv, pump_flow)?;
+            valve.params.check_scale()?;
+            Ok((valve.params, valve.shape))
+        }
+    }
+}
+
 /// All branches: the first, then the doubled ones switched onto at period doublings.
 pub fn branches(args: &ContinueArgs) -> CliResult<Vec<Branch>> {
     check_common(args)?;
@@ -228,13 +251,13 @@ pub fn branches(args: &ContinueArgs) -> CliResult<Vec<Branch>> {
         }
     }
     let param = Param::from(args.param);
-    let model = args.model.params()?;
+    let (model, shape) = model(args)?;
     let base = at(&model, param, "from", args.from)?;
     at(&base, param, "to", args.to)?;
     let settings = settings(args)?;
     let mut setup = MapSetup {
         params: base,
-        shape: None,
+        shape,
         param,
         section: args.section,
         returns: 1,
@@ -316,24 +339,40 @@ fn row(label: &str, p: &BranchPoint) -> String {
 /// The branch file: every point, and each special point as a labelled row after the point
 /// before it.
 pub fn branch_csv(branches: &[Branch]) -> String {
+    // A branch that strikes a lift stop gains a last column: the stop's share of the impacts.
+    let stop = branches.iter().any(|b| {
+        b.points
+            .iter()
+            .any(|p| p.stop_impacts.iter().any(|&n| n > 0))
+    });
+    let line = |b: usize, label: &str, p: &BranchPoint| {
+        let mut text = format!("{b},{}", row(label, p));
+        if stop {
+            let counts: Vec<String> = p.stop_impacts.iter().map(|i| i.to_string()).collect();
+            text.pop();
+            text.push_str(&format!(",{}\n", counts.join(" ")));
+        }
+        text
+    };
     let mut csv = String::new();
     for (b, branch) in branches.iter().enumerate() {
         if b == 0 {
             csv.push_str(&format!(
                 "branch,point,label,{},lift,velocity,period,returns,norm,stability,mu1_re,mu1_im,\
                  mu2_re,mu2_im,mu_max_abs,impacts,complete_chatter,stick_time,min_impact_speed,\
-                 newton_iterations,step\n",
-                branch.parameter
+                 newton_iterations,step{}\n",
+                branch.parameter,
+                if stop { ",stop_impacts" } else { "" }
             ));
         }
         for p in &branch.points {
-            csv.push_str(&format!("{b},{}", row("", p)));
+            csv.push_str(&line(b, "", p));
             for s in branch.special.iter().filter(|s| s.point.index == p.index) {
                 let point = BranchPoint {
                     value: s.value,
                     ..s.point.clone()
                 };
-                csv.push_str(&format!("{b},{}", row(s.kind.label(), &point)));
+                csv.push_str(&line(b, s.kind.label(), &point));
             }
         }
     }
