@@ -213,4 +213,16 @@ fn towards_the_stop_s_grazing_the_branch_ends_where_the_valve_stops_reaching_it(
         last.value
     );
     assert!(last.min_impact_speed < 0.1 * first.min_impact_speed);
+    // The branch reports it: an unlocated grazing of the stop at its last point.
+    let grazing = b
+        .special
+        .iter()
+        .find(|p| p.kind == SpecialKind::Grazing)
+        .unwrap_or_else(|| panic!("no grazing reported: {:?}", b.special));
+    assert!(!grazing.located && grazing.value == last.value);
+    assert!(
+        grazing.detail.contains("grazes the lift stop"),
+        "{}",
+        grazing.detail
+    );
 }

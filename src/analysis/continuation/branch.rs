@@ -87,6 +87,39 @@ pub struct BranchPoint {
     pub jac_x: Matrix2<f64>,
 }
 
+/// The branch lost at a grazing of a lift stop: the stop impact's speed at the last point is
+/// below 1 % of the branch start's. The map's Jacobian grows like 1/speed there and the
+/// itineraries across a grazing (`grazing`) are the seat's only, so the plain branch ends
+/// here; reported as an unlocated grazing at the last point.
+fn stop_grazing(
+    start: f64,
+    last: &Node,
+    parameter: &'static str,
+    index: usize,
+) -> Option<SpecialPoint> {
+    let end = last.map.min_stop_impact_speed;
+    if !(start.is_finite() && end < 0.01 * start) {
+        return None;
+    }
+    let point = point_of(last, index, 0.0);
+    Some(SpecialPoint {
+        kind: SpecialKind::Grazing,
+        parameter,
+        value: last.u[2],
+        multipliers: point.multipliers,
+        bracket: [last.u[2], last.u[2]],
+        located: false,
+        smooth: false,
+        detail: format!(
+            "the orbit grazes the lift stop: its stop impact slows to {end:e} (from {start:e} at \
+             the branch's start) and the branch is lost here; crossing a stop grazing on fixed \
+             itineraries is not implemented"
+        ),
+        impacts: None,
+        point,
+    })
+}
+
 /// A located special point.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SpecialPoint {
@@ -778,6 +811,7 @@ pub fn continue_branch_with(
     let mut points = vec![point_of(&first, 0, 0.0)];
     let mut special = Vec::new();
     let mut warnings = Vec::new();
+    let start_stop_speed = first.map.min_stop_impact_speed;
     let mut node = first;
     let mut h = settings.step;
     let stop = loop {
@@ -875,6 +909,11 @@ pub fn continue_branch_with(
         if let Some(reason) = refused {
             h *= 0.5;
             if h < settings.step_min {
+                if let Some(grazing) =
+                    stop_grazing(start_stop_speed, &node, parameter, points.len() - 1)
+                {
+                    special.push(grazing);
+                }
                 break Stop::step_underflow(
                     points.len() - 1,
                     parameter,

@@ -60,6 +60,8 @@ pub struct MapValue {
     pub min_stick_time: f64,
     /// The slowest ordinary impact (its incoming speed): a grazing impact has speed → 0.
     pub min_impact_speed: f64,
+    /// The slowest impact at the stop (infinite without one): → 0 at a grazing of the stop.
+    pub min_stop_impact_speed: f64,
 }
 
 #[derive(Default)]
@@ -75,6 +77,7 @@ struct ReturnRecorder {
     chatter_end: Option<f64>,
     min_stick_time: Option<f64>,
     min_speed: Option<f64>,
+    min_stop_speed: Option<f64>,
     crossings: Vec<(f64, Extended)>,
 }
 
@@ -89,6 +92,9 @@ impl Observer<{ super::variational::DIM }> for ReturnRecorder {
                 self.current_stop += u64::from(event.side == Side::Upper);
                 let speed = event.before[VELOCITY].abs();
                 self.min_speed = Some(self.min_speed.map_or(speed, |m| m.min(speed)));
+                if event.side == Side::Upper {
+                    self.min_stop_speed = Some(self.min_stop_speed.map_or(speed, |m| m.min(speed)));
+                }
             }
             EventKind::Bypass | EventKind::Settle => {
                 self.chatters += 1;
@@ -231,6 +237,7 @@ impl MapSetup {
             complete_chatters: rec.chatters,
             min_stick_time: rec.min_stick_time.unwrap_or(f64::NAN),
             min_impact_speed: rec.min_speed.unwrap_or(f64::INFINITY),
+            min_stop_impact_speed: rec.min_stop_speed.unwrap_or(f64::INFINITY),
         })
     }
 }
