@@ -4,6 +4,7 @@
 
 pub mod bifurcation;
 pub mod border;
+pub mod chart;
 pub mod continuation;
 pub mod equilibrium;
 pub mod family;

@@ -5,6 +5,7 @@ mod bench;
 mod bifurcation;
 mod border;
 mod characteristic;
+mod chart;
 mod circuit;
 mod common;
 mod continue_;
@@ -66,6 +67,9 @@ enum Command {
     /// A real valve's static characteristic from an SI parameter file: equilibrium lift and
     /// pressure against flow, up to and along the stop, with stability (CSV and SVG).
     Characteristic(characteristic::CharacteristicArgs),
+    /// The stability chart of a tank-fed valve over flow × pipe length: L_c(Q), the regimes
+    /// from the equilibrium and from chatter, hysteresis, Hopf criticality, the 3 % line.
+    Chart(chart::ChartArgs),
 }
 
 /// Parses the arguments; a usage error is reported in one line with exit status 2, and a flag
@@ -159,6 +163,7 @@ fn main() {
         Command::Scale(args) => scale::run(args),
         Command::Circuit(args) => circuit::run(args),
         Command::Characteristic(args) => characteristic::run(args),
+        Command::Chart(args) => chart::run(args),
     };
     if let Err(common::CliError(message)) = result {
         fail(&format!("error: {message}"));
