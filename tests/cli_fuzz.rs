@@ -29,6 +29,8 @@ const DEADLINE: f64 = 60.0;
 
 /// A real valve's parameter file (the §6 case), for the commands that need one.
 const VALVE_FILE: &str = "valve.toml";
+/// A pipe file (examples/pipe-steel-20mm.toml), for the commands that need one.
+const PIPE_FILE: &str = "pipe.toml";
 
 /// Values every number flag refuses (and every count and choice flag: they are no integers or
 /// names either).
@@ -132,6 +134,25 @@ fn base(subcommand: &str) -> &'static [&'static str] {
         "circuit" => &["--t-end", "0.001", "--output", "circuit.csv"],
         // The valve file is written into the fuzz's working folder before the runs.
         "characteristic" => &["--params", VALVE_FILE, "--n", "3"],
+        "chart" => &[
+            "--params",
+            VALVE_FILE,
+            "--pipe",
+            PIPE_FILE,
+            "--flows",
+            "1e-3..2e-3",
+            "--lengths",
+            "1..2",
+            "--nflow",
+            "2",
+            "--nlength",
+            "2",
+            "--cycles",
+            "8",
+            "--no-hopf",
+            "--output",
+            "chart.csv",
+        ],
         _ => &[],
     }
 }
@@ -278,6 +299,7 @@ fn hostile_values_of_every_flag_of_every_subcommand() {
         include_str!("../docs/figures/characteristic-s6.toml"),
     )
     .unwrap();
+    std::fs::write(PIPE_FILE, include_str!("../examples/pipe-steel-20mm.toml")).unwrap();
     let started = std::time::Instant::now();
     let (mut runs, mut failures, mut flags_seen) = (0usize, Vec::new(), 0usize);
     let mut by_outcome: BTreeMap<String, usize> = BTreeMap::new();

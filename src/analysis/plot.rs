@@ -344,7 +344,9 @@ pub fn render_category_map(map: &CategoryMap, width: u32, height: u32) -> Result
                 labels.push((label.clone(), colour(k), true));
             }
         }
-        for s in &map.overlay {
+        for (i, s) in map.overlay.iter().enumerate() {
+            // The first curve black (as every map has drawn it), further ones in colour.
+            let ink = [BLACK, COLORS[1], COLORS[3], COLORS[4]][i % 4];
             let points: Vec<(f64, f64)> = s
                 .points
                 .iter()
@@ -352,7 +354,7 @@ pub fn render_category_map(map: &CategoryMap, width: u32, height: u32) -> Result
                 .filter(|p| p.0.is_finite() && p.1.is_finite())
                 .collect();
             chart
-                .draw_series(LineSeries::new(points.clone(), BLACK.stroke_width(2)))
+                .draw_series(LineSeries::new(points.clone(), ink.stroke_width(2)))
                 .map_err(err)?;
             chart
                 .draw_series(points.iter().map(|&p| Circle::new(p, 4, WHITE.filled())))
@@ -361,11 +363,11 @@ pub fn render_category_map(map: &CategoryMap, width: u32, height: u32) -> Result
                 .draw_series(
                     points
                         .iter()
-                        .map(|&p| Circle::new(p, 4, BLACK.stroke_width(2))),
+                        .map(|&p| Circle::new(p, 4, ink.stroke_width(2))),
                 )
                 .map_err(err)?;
             if let Some(label) = &s.label {
-                labels.push((label.clone(), BLACK, false));
+                labels.push((label.clone(), ink, false));
             }
         }
         for (i, (label, c, filled)) in labels.iter().enumerate() {

@@ -14,9 +14,8 @@ use serde::Serialize;
 use super::{ChartError, ChartSpec};
 use crate::hydraulics::PoppetValve;
 use crate::hydraulics::friction::{FrictionModel, FrictionParams, SteadyFriction};
-use crate::hydraulics::moc_line::MocParams;
-use crate::hydraulics::pipe_impedance::{LineModel, PipeFriction};
-use crate::hydraulics::stability::{LineImpedance, LinearValve, QuarterWave};
+use crate::hydraulics::pipe_file::PipeSpec;
+use crate::hydraulics::stability::{LinearValve, QuarterWave};
 
 /// The range of lengths `L_c` is looked for in, as `valve circuit --stability` does (m).
 pub const CRITICAL_SEARCH: (f64, f64) = (0.01, 1000.0);
@@ -92,20 +91,20 @@ pub fn valve_equilibrium(valve: &PoppetValve, flow: f64) -> Result<ValveState, C
 
 /// The steady friction gradient `G(Q)` of the pipe's own model (Pa/m): none for a lossless
 /// pipe, Darcy–Weisbach otherwise (the MOC line's steady state).
-pub fn model_gradient(pipe: &MocParams, flow: f64) -> f64 {
-    match pipe.friction.model {
+pub fn model_gradient(pipe: &PipeSpec, flow: f64) -> f64 {
+    match pipe.friction {
         FrictionModel::None => 0.0,
         FrictionModel::Steady | FrictionModel::Unsteady => steady(pipe).gradient(flow),
     }
 }
 
-fn steady(pipe: &MocParams) -> SteadyFriction {
+fn steady(pipe: &PipeSpec) -> SteadyFriction {
     SteadyFriction::new(
-        pipe.line.density,
-        pipe.line.diameter,
+        pipe.density,
+        pipe.inner_diameter,
         &FrictionParams {
             model: FrictionModel::Steady,
-            ..pipe.friction
+            ..pipe.friction_params()
         },
     )
 }
@@ -136,29 +135,17 @@ pub struct FlowCritical {
 /// The linearisation of the circuit at `flow` (the pipe's friction linearised about it).
 pub fn quarter_wave(spec: &ChartSpec, flow: f64) -> Result<QuarterWave, ChartError> {
     let state = valve_equilibrium(&spec.valve, flow)?;
-    let line = &spec.pipe.line;
     let linear = QuarterWave::new(
         LinearValve::from(&spec.valve),
-        LineImpedance {
-            impedance: line.impedance(),
-            wave_speed: line.wave_speed,
-        },
+        spec.pipe.line_impedance(),
         state.pressure,
     )
     .map_err(|e| ChartError(e.to_string()))?;
-    let model = match spec.pipe.friction.model {
-        FrictionModel::None => return Ok(linear),
-        FrictionModel::Steady => LineModel::Steady,
-        FrictionModel::Unsteady => LineModel::Unsteady,
-    };
-    Ok(linear.with_friction(PipeFriction {
-        model,
-        diameter: line.diameter,
-        density: line.density,
-        viscosity: spec.pipe.friction.viscosity,
-        roughness: spec.pipe.friction.roughness,
-        mean_drop: false,
-    }))
+    // The equilibrium stays at the flow's whatever the length (the tank pressure moves).
+    Ok(match spec.pipe.pipe_friction(false) {
+        None => linear,
+        Some(friction) => linear.with_friction(friction),
+    })
 }
 
 /// `L_c(Q)`, its frequency, and the tank pressure that puts `valve circuit --stability` there.

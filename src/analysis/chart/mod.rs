@@ -28,6 +28,7 @@ use serde::Serialize;
 
 use crate::hydraulics::PoppetValve;
 use crate::hydraulics::moc_line::MocParams;
+use crate::hydraulics::pipe_file::PipeSpec;
 
 pub use hopf::{Criticality, Hopf, HopfSample};
 pub use linear::{FlowCritical, valve_equilibrium};
@@ -96,8 +97,9 @@ pub struct ChartError(pub String);
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ChartSpec {
     pub valve: PoppetValve,
-    /// The pipe; its `line.length` is ignored (the grid's lengths replace it).
-    pub pipe: MocParams,
+    /// The pipe. The grid's lengths replace its length, and keep its reach length
+    /// `length/reaches`: a pipe of length L has `max(1, round(L/Δx))` reaches.
+    pub pipe: PipeSpec,
     /// Flows through the valve (m³/s).
     pub flows: ChartAxis,
     /// Pipe lengths (m).
@@ -125,10 +127,16 @@ impl ChartSpec {
         (self.flows.value(index % n), self.lengths.value(index / n))
     }
 
-    /// The pipe of length `length`.
+    /// The reach length Δx of the pipe file (m).
+    pub fn reach_length(&self) -> f64 {
+        self.pipe.length / self.pipe.reaches.max(1) as f64
+    }
+
+    /// The pipe of length `length`, with the file's reach length.
     pub fn pipe_of(&self, length: f64) -> MocParams {
-        let mut pipe = self.pipe;
-        pipe.line.length = length;
+        let reaches = (length / self.reach_length()).round().max(1.0);
+        let mut pipe = self.pipe.with_length(length).moc_params();
+        pipe.reaches = reaches.min(usize::MAX as f64) as usize;
         pipe
     }
 
@@ -170,14 +178,32 @@ impl ChartSpec {
             )));
         }
         self.run.validate()?;
-        let mut shortest = self.pipe_of(self.lengths.from);
-        shortest
+        self.pipe
             .validate()
             .map_err(|e| ChartError(format!("pipe: {e}")))?;
-        shortest.line.length = self.lengths.to;
-        shortest
-            .validate()
-            .map_err(|e| ChartError(format!("pipe: {e}")))?;
+        if self.lengths.from < self.reach_length() {
+            return Err(ChartError(format!(
+                "the length {} m is shorter than one reach of the pipe, length/reaches = {} m: \
+                 give the pipe file more reaches or the chart longer pipes",
+                self.lengths.from,
+                self.reach_length()
+            )));
+        }
+        let longest = self.pipe_of(self.lengths.to);
+        if longest.reaches > crate::hydraulics::pipe_file::MAX_REACHES {
+            return Err(ChartError(format!(
+                "the length {} m is {} reaches of {} m, more than {}",
+                self.lengths.to,
+                longest.reaches,
+                self.reach_length(),
+                crate::hydraulics::pipe_file::MAX_REACHES
+            )));
+        }
+        for length in [self.lengths.from, self.lengths.to] {
+            self.pipe_of(length)
+                .validate()
+                .map_err(|e| ChartError(format!("pipe of {length} m: {e}")))?;
+        }
         let n = self.len();
         if n > MAX_POINTS {
             return Err(ChartError(format!(

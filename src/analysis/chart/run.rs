@@ -25,7 +25,9 @@
 //!   third quarter is the trend: decaying (below `1 − growth_tol`) is
 //!   [`RegimeClass::Stable`], growing (above `1 + growth_tol`) is [`RegimeClass::Flutter`],
 //!   steady is flutter when the amplitude is at least `flutter_amplitude` of the equilibrium
-//!   lift and stable otherwise; an amplitude below `rest_amplitude` of the lift is stable.
+//!   lift and stable otherwise; an amplitude below `rest_amplitude` of the lift is stable, and
+//!   so is a last quarter without returns whose lift stays within `flutter_amplitude` of the
+//!   equilibrium's (settling from one side).
 //! - a run that failed, or that stopped oscillating away from the equilibrium, is
 //!   [`RegimeClass::Unresolved`] with the reason.
 //!
@@ -271,16 +273,18 @@ fn build(
     })
 }
 
+/// The most communication steps of one run (seconds each on this machine).
+pub const MAX_STEPS_PER_RUN: f64 = 1e6;
+
 /// Builds the circuit of a point without running it (for validation).
 pub fn check_circuit(spec: &ChartSpec, flow: f64, length: f64) -> Result<(), ChartError> {
     for start in [Start::Equilibrium, Start::Chatter] {
         let setup = build(spec, flow, length, start, spec.run.kick)?;
         let steps = spec.run.cycles * setup.slow_period / setup.circuit.step_size();
-        if steps > crate::limits::MAX_ROWS {
+        if steps > MAX_STEPS_PER_RUN {
             return Err(ChartError(format!(
                 "Q = {flow} m³/s, L = {length} m: {steps:.3e} communication steps per run, \
-                 more than {:.0e}: fewer cycles or steps per delay",
-                crate::limits::MAX_ROWS
+                 more than {MAX_STEPS_PER_RUN:.0e}: fewer cycles or steps per delay"
             )));
         }
     }
@@ -402,7 +406,7 @@ fn period_of(returns: &[Return], tol: f64, scale: f64, max_period: usize) -> Opt
     let n = returns.len();
     let interval = |i: usize| returns[i].time - returns[i - 1].time;
     (1..=max_period).find(|&p| {
-        n >= 2 * p + 1
+        n > 2 * p
             && (p + 1..n).all(|i| {
                 let (a, b) = (&returns[i], &returns[i - p]);
                 (interval(i) - interval(i - p)).abs() <= tol * interval(i)
@@ -483,10 +487,18 @@ fn classify(rec: &Record, options: &RunOptions, lift: f64, x_max: f64, t_end: f6
         out.class = RegimeClass::OnStop;
         return out;
     }
+    // Without returns in the last quarter, a lift that stays near the equilibrium's is
+    // settling on it (from one side, or below the rest amplitude).
+    let near = |tol: f64| {
+        (rec.last_quarter[1] - lift).abs() <= tol * scale
+            && (rec.last_quarter[0] - lift).abs() <= tol * scale
+    };
+    if fourth.is_empty() && near(options.flutter_amplitude) {
+        out.class = RegimeClass::Stable;
+        return out;
+    }
     if amplitude <= options.rest_amplitude * scale {
-        let at_rest = (rec.last_quarter[1] - lift).abs() <= 1e-6 * scale
-            && (rec.last_quarter[0] - lift).abs() <= 1e-6 * scale;
-        if at_rest || trend != Trend::None {
+        if near(1e-6) || trend != Trend::None {
             out.class = RegimeClass::Stable;
         } else {
             out.error = Some(format!(

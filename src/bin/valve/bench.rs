@@ -62,6 +62,9 @@ pub struct BenchArgs {
     /// With --sweep: write the plot (error and cost against rtol) as SVG here.
     #[arg(long)]
     pub svg: Option<PathBuf>,
+    /// Time an N × N stability chart (both starts, Hopf runs) instead, phase by phase.
+    #[arg(long)]
+    pub chart: Option<usize>,
 }
 
 /// One timed configuration.
@@ -162,6 +165,9 @@ fn load_average() -> f64 {
 }
 
 pub fn run(args: &BenchArgs) -> CliResult {
+    if let Some(n) = args.chart {
+        return crate::bench_chart::run(n);
+    }
     crate::common::run_time("t-end", args.t_end, true)?;
     crate::common::count("repeat", args.repeat as usize, 1, MAX_REPEAT, "runs")?;
     let work = args.t_end * f64::from(args.repeat) * Method::ALL.len() as f64;

@@ -5,14 +5,14 @@
 //! writes.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
 use relief_valve::analysis::chart::output::{figure, flows_csv, points_csv};
 use relief_valve::analysis::chart::{ChartAxis, ChartSpec, Region, RunOptions, chart};
 use relief_valve::analysis::plot::render_category_map;
-use relief_valve::hydraulics::moc_line::MocParams;
+use relief_valve::hydraulics::pipe_file::PipeSpec;
 
 use crate::common::{CliError, CliResult, OutputFile, SiFile, count, progress_bar, write_text};
 
@@ -22,15 +22,15 @@ pub struct ChartArgs {
     /// volume, bulk modulus and pump flow are not used.
     #[arg(long)]
     pub params: PathBuf,
-    /// The pipe file (TOML): diameter, wave speed, density, friction, reaches, cavitation;
-    /// its length is replaced by the chart's.
+    /// The pipe file (TOML; see examples/pipe-steel-20mm.toml). The chart's lengths replace
+    /// its length and keep its reach length length/reaches.
     #[arg(long)]
     pub pipe: PathBuf,
     /// Flows through the valve, FROM..TO (m3/s).
-    #[arg(long, value_parser = range)]
+    #[arg(long, value_parser = range, allow_hyphen_values = true)]
     pub flows: (f64, f64),
     /// Pipe lengths, FROM..TO (m).
-    #[arg(long, value_parser = range)]
+    #[arg(long, value_parser = range, allow_hyphen_values = true)]
     pub lengths: (f64, f64),
     /// Flows on the grid (evenly spaced, ends included).
     #[arg(long, default_value_t = 20)]
@@ -79,60 +79,6 @@ fn range(text: &str) -> Result<(f64, f64), String> {
     Ok((crate::common::number(a)?, crate::common::number(b)?))
 }
 
-/// The pipe of a pipe file.
-// TODO(pipefile): replaced by the library's PIPE.toml reader when it lands.
-fn read_pipe(path: &Path) -> CliResult<MocParams> {
-    #[derive(serde::Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct PipeFile {
-        #[serde(default)]
-        length: Option<f64>,
-        diameter: f64,
-        wave_speed: f64,
-        density: f64,
-        #[serde(default)]
-        friction: relief_valve::hydraulics::friction::FrictionModel,
-        #[serde(default = "viscosity")]
-        viscosity: f64,
-        #[serde(default)]
-        roughness: f64,
-        #[serde(default = "one")]
-        reaches: usize,
-        #[serde(default)]
-        cavitation: bool,
-    }
-    fn viscosity() -> f64 {
-        relief_valve::hydraulics::friction::WATER_VISCOSITY
-    }
-    fn one() -> usize {
-        1
-    }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError(format!("cannot read {}: {e}", path.display())))?;
-    let f: PipeFile =
-        toml::from_str(&text).map_err(|e| CliError(format!("{}: {e}", path.display())))?;
-    let mut cavitation = relief_valve::hydraulics::cavitation::Cavitation::DEFAULT;
-    cavitation.enabled = f.cavitation;
-    let pipe = MocParams {
-        line: relief_valve::hydraulics::line::LineParams {
-            length: f.length.unwrap_or(1.0),
-            diameter: f.diameter,
-            wave_speed: f.wave_speed,
-            density: f.density,
-        },
-        friction: relief_valve::hydraulics::friction::FrictionParams {
-            model: f.friction,
-            viscosity: f.viscosity,
-            roughness: f.roughness,
-        },
-        reaches: f.reaches,
-        cavitation,
-    };
-    pipe.validate()
-        .map_err(|e| CliError(format!("{}: {e}", path.display())))?;
-    Ok(pipe)
-}
-
 fn ordered(flag: &str, (from, to): (f64, f64), unit: &str) -> CliResult {
     if from >= to {
         return Err(CliError(format!(
@@ -154,7 +100,7 @@ pub fn run(args: &ChartArgs) -> CliResult {
         )));
     }
     let (vv, _) = SiFile::read(&args.params)?.volume_valve()?;
-    let pipe = read_pipe(&args.pipe)?;
+    let pipe = PipeSpec::read(&args.pipe).map_err(|e| CliError(e.to_string()))?;
     let spec = ChartSpec {
         valve: vv.valve,
         pipe,
@@ -198,10 +144,10 @@ pub fn run(args: &ChartArgs) -> CliResult {
             "Stability chart, {} × {} points ({} pipe, d = {} mm)",
             spec.flows.n,
             spec.lengths.n,
-            serde_json::to_value(spec.pipe.friction.model)?
+            serde_json::to_value(spec.pipe.friction)?
                 .as_str()
                 .unwrap_or(""),
-            spec.pipe.line.diameter * 1e3
+            spec.pipe.inner_diameter * 1e3
         );
         let svg = render_category_map(&figure(&result, &title), 1100, 760).map_err(CliError)?;
         write_text(path, &svg)?;

@@ -2,6 +2,7 @@
 //! by the library.
 
 mod bench;
+mod bench_chart;
 mod bifurcation;
 mod border;
 mod characteristic;
