@@ -91,6 +91,7 @@ fn hold_error(h: f64, t_end: f64) -> f64 {
     let port = |p| PortValve {
         params: THESIS,
         inlet: Inlet::Pressure(p),
+        shape: None,
     };
     let mut valve = Simulator::new(port(THESIS.delta), 0.0, State::<2>::zeros(), tol).unwrap();
     let steps = (t_end / h).round() as usize;
@@ -129,6 +130,7 @@ fn tlm_run(wave: f64, impedance: f64, t_end: f64) -> Simulator<PortValve, 2> {
     let model = PortValve {
         params: THESIS,
         inlet: Inlet::Line { wave, impedance },
+        shape: None,
     };
     let mut sim = Simulator::new(model, 0.0, State::<2>::zeros(), options(1e-11, 1e-13)).unwrap();
     sim.advance_to(t_end, &mut ()).unwrap();
@@ -142,6 +144,7 @@ fn the_tlm_valve_tends_to_the_pressure_driven_valve_as_the_impedance_vanishes() 
         let model = PortValve {
             params: THESIS,
             inlet: Inlet::Pressure(c),
+            shape: None,
         };
         let mut sim =
             Simulator::new(model, 0.0, State::<2>::zeros(), options(1e-11, 1e-13)).unwrap();
@@ -184,6 +187,7 @@ fn the_tlm_valve_stays_shut_below_the_set_pressure_and_opens_to_the_static_lift_
                 wave: c_si / scales.p_ref,
                 impedance: zc * scales.q_ref / scales.p_ref,
             },
+            shape: None,
         };
         let mut sim =
             Simulator::new(model, 0.0, State::<2>::zeros(), options(1e-11, 1e-13)).unwrap();

@@ -12,14 +12,25 @@ use crate::hydraulics::volume::{PumpedVolume, VolumeParams};
 use crate::hydraulics::{PoppetValve, Scales, VolumeValve};
 
 use super::relief_valve_port::{PortFmu, PressureDriven, Tlm};
-use super::si_variables::SiVar;
+use super::si_variables::{ShapeSettings, SiVar};
 
 fn end_error(e: ModelError) -> EndError {
     EndError(e.0)
 }
 
-/// Sets the valve's SI parameters on an adapter.
+/// Sets the valve's SI parameters on an adapter, its shape (hydraulics.md §6) included: the
+/// stop and cap switches (on where `v.shape` has them finite) and the values behind them.
+/// The shape's whole domain is checked when the adapter is initialized.
 fn set_valve<M: FmiModel<Key = SiVar>>(m: &mut M, v: &PoppetValve) -> Result<(), ModelError> {
+    let shape = ShapeSettings::of(&v.shape);
+    for (key, on) in [
+        (SiVar::LiftStop, shape.lift_stop),
+        (SiVar::AreaCapped, shape.area_capped),
+    ] {
+        m.set_integer(key, i32::from(on))?;
+    }
+    let [a1, a2, a3] = shape.area_coefficients;
+    let [b1, b2] = shape.discharge_coefficients;
     for (key, value) in [
         (SiVar::Mass, v.mass),
         (SiVar::Stiffness, v.stiffness),
@@ -30,6 +41,14 @@ fn set_valve<M: FmiModel<Key = SiVar>>(m: &mut M, v: &PoppetValve) -> Result<(),
         (SiVar::Density, v.density),
         (SiVar::Restitution, v.restitution),
         (SiVar::BypassTolerance, v.bypass_tolerance),
+        (SiVar::MaxLift, shape.max_lift),
+        (SiVar::StopRestitution, shape.stop_restitution),
+        (SiVar::AreaCoefficient1, a1),
+        (SiVar::AreaCoefficient2, a2),
+        (SiVar::AreaCoefficient3, a3),
+        (SiVar::AreaCap, shape.area_cap),
+        (SiVar::DischargeCoefficient1, b1),
+        (SiVar::DischargeCoefficient2, b2),
     ] {
         m.set_real(key, value)?;
     }

@@ -14,14 +14,14 @@ use std::marker::PhantomData;
 use serde::{Deserialize, Serialize};
 
 use super::relief_valve::sim_options;
-use super::si_variables::{self as si, SiVar};
-use super::units::{MODE, SI_UNITS, event_message, mode_value, saturating_i32};
+use super::si_variables::{self as si, ShapeSettings, SiVar};
+use super::units::{MODE, SI_UNITS, SWITCH, StopCounts, event_message, mode_value, saturating_i32};
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Role, Variable};
 use crate::hydraulics::si_params::{SiError, validate_impedance, validate_pressure};
 use crate::hydraulics::{Inlet, PoppetValve, PortValve, Scales, VENTED, VentingValve, scaling};
-use crate::model::{State, ValveParams};
+use crate::model::{Side, State, ValveParams};
 use crate::sim::{Counts, Event, EventKind, Mode, Simulator};
 
 /// What distinguishes the two port FMUs: their table, description and how the two inputs
@@ -120,6 +120,17 @@ macro_rules! port_table {
             si::P_REF,
             si::Q_REF,
             si::PRECOMPRESSION,
+            si::LIFT_STOP,
+            si::MAX_LIFT,
+            si::STOP_RESTITUTION,
+            si::AREA_COEFFICIENT_1,
+            si::AREA_COEFFICIENT_2,
+            si::AREA_COEFFICIENT_3,
+            si::AREA_CAPPED,
+            si::AREA_CAP,
+            si::DISCHARGE_COEFFICIENT_1,
+            si::DISCHARGE_COEFFICIENT_2,
+            si::Y1_MAX,
             $($rows,)*
             VENTED_VOLUME,
             MEAN_FLOW,
@@ -132,6 +143,9 @@ macro_rules! port_table {
             si::LAST_IMPACT_TIME,
             si::LAST_BYPASS_TIME,
             si::LAST_RELEASE_TIME,
+            si::STOP_IMPACT_COUNT,
+            si::STOP_BYPASS_COUNT,
+            si::STOP_RELEASE_COUNT,
         ]
     };
 }
@@ -173,7 +187,7 @@ impl PortForm for PressureDriven {
         capabilities: CS_ONLY,
         default_experiment: COMMON_EXPERIMENT,
         units: SI_UNITS,
-        enumerations: &[MODE],
+        enumerations: &[MODE, SWITCH],
     };
     const INPUTS: [SiVar; 2] = [SiVar::InletPressure, SiVar::BackPressure];
 
@@ -252,7 +266,7 @@ impl PortForm for Tlm {
         capabilities: CS_ONLY,
         default_experiment: COMMON_EXPERIMENT,
         units: SI_UNITS,
-        enumerations: &[MODE],
+        enumerations: &[MODE, SWITCH],
     };
     const INPUTS: [SiVar; 2] = [SiVar::Wave, SiVar::Impedance];
 
@@ -312,7 +326,10 @@ impl LastEvents {
 struct Visible {
     y: [f64; 2],
     mode: Mode,
+    /// The surface the plug rests on in stick.
+    contact: Side,
     counts: Counts,
+    stop: StopCounts,
     last: LastEvents,
 }
 
@@ -320,7 +337,11 @@ struct Visible {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(bound = "")]
 pub struct PortFmu<F: PortForm> {
+    /// The valve's parameters but its shape (thesis, so that each is checked on its own as it
+    /// is set); the shape is [`PortFmu::shape`].
     valve: PoppetValve,
+    /// A real valve's stop, flow force and discharge (hydraulics.md §6).
+    shape: ShapeSettings,
     inputs: [f64; 2],
     rtol: f64,
     atol: f64,
@@ -331,7 +352,9 @@ pub struct PortFmu<F: PortForm> {
     /// Mean valve flow (m³/s) and inlet pressure (Pa) over the last step; `None` before it.
     means: Option<[f64; 2]>,
     mode: Mode,
+    contact: Side,
     counts: Counts,
+    stop: StopCounts,
     last: LastEvents,
     sim: Option<Simulator<VentingValve, 3>>,
     /// FMI 3.0 event mode: the left limit after an early return (the simulator has already
@@ -360,6 +383,12 @@ impl<F: PortForm> PortFmu<F> {
                 ..ValveParams::DEFAULT
             },
             inlet: F::inlet(&self.inputs, &scales),
+            shape: Some(
+                self.shape
+                    .si_shape()
+                    .dimensionless(scales.x_ref, self.valve.discharge_coefficient),
+            )
+            .filter(|shape| !shape.is_thesis()),
         }
     }
 
@@ -380,6 +409,7 @@ impl<F: PortForm> PortFmu<F> {
         let si = |y: &State<3>| [y[0] * s.x_ref, y[1] * s.v_ref()];
         event_message(
             e.kind,
+            e.side,
             e.time * s.t_ref,
             &si(&e.before),
             &si(&e.after),
@@ -392,7 +422,9 @@ impl<F: PortForm> PortFmu<F> {
         self.left_limit.unwrap_or(Visible {
             y: self.y,
             mode: self.mode,
+            contact: self.contact,
             counts: self.counts,
+            stop: self.stop,
             last: self.last,
         })
     }
@@ -410,6 +442,7 @@ impl<F: PortForm> PortFmu<F> {
             self.y = [y[0] * s.x_ref, y[1] * s.v_ref()];
             self.vented = y[VENTED] * s.q_ref * s.t_ref;
             self.mode = sim.mode();
+            self.contact = sim.contact();
             self.counts = sim.counts();
         }
     }
@@ -433,6 +466,7 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
         let start = |key| variables::start(F::VARIABLES, key);
         Self {
             valve: PoppetValve::EXAMPLE,
+            shape: ShapeSettings::THESIS,
             inputs: [start(F::INPUTS[0]), start(F::INPUTS[1])],
             rtol: start(SiVar::Rtol),
             atol: start(SiVar::Atol),
@@ -440,7 +474,9 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
             vented: 0.0,
             means: None,
             mode: Mode::Flight,
+            contact: Side::Lower,
             counts: Counts::default(),
+            stop: StopCounts::default(),
             last: LastEvents::at(0.0),
             sim: None,
             left_limit: None,
@@ -474,7 +510,8 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
             k if k == F::INPUTS[0] => Some(self.inputs[0]),
             k if k == F::INPUTS[1] => Some(self.inputs[1]),
             _ => si::valve_parameter(&self.valve, key)
-                .or_else(|| si::calculated(&self.valve, None, key)),
+                .or_else(|| self.shape.real(key))
+                .or_else(|| si::calculated_with_shape(&self.valve, &self.shape, None, key)),
         };
         value.ok_or_else(|| {
             ModelError(format!(
@@ -486,11 +523,18 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
 
     fn get_integer(&self, key: SiVar) -> Result<i32, ModelError> {
         let seen = self.visible();
+        let seat = seen.stop.seat(seen.counts);
+        if let Some(v) = self.shape.switch(key) {
+            return Ok(v);
+        }
         Ok(match key {
-            SiVar::Mode => mode_value(seen.mode),
-            SiVar::ImpactCount => saturating_i32(seen.counts.impacts),
-            SiVar::BypassCount => saturating_i32(seen.counts.bypasses),
-            SiVar::ReleaseCount => saturating_i32(seen.counts.releases),
+            SiVar::Mode => mode_value(seen.mode, seen.contact),
+            SiVar::ImpactCount => saturating_i32(seat.impacts),
+            SiVar::BypassCount => saturating_i32(seat.bypasses),
+            SiVar::ReleaseCount => saturating_i32(seat.releases),
+            SiVar::StopImpactCount => saturating_i32(seen.stop.impacts),
+            SiVar::StopBypassCount => saturating_i32(seen.stop.bypasses),
+            SiVar::StopReleaseCount => saturating_i32(seen.stop.releases),
             _ => {
                 return Err(crate::components::units::not_integer(
                     Self::variables(),
@@ -525,6 +569,7 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
                 Ok(())
             }
             _ if si::set_valve_parameter(&mut self.valve, key, value)? => Ok(()),
+            _ if self.shape.set_real(key, value)? => Ok(()),
             _ => Err(crate::components::units::not_settable(
                 Self::variables(),
                 key,
@@ -532,7 +577,10 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
         }
     }
 
-    fn set_integer(&mut self, key: SiVar, _value: i32) -> Result<(), ModelError> {
+    fn set_integer(&mut self, key: SiVar, value: i32) -> Result<(), ModelError> {
+        if self.shape.set_switch(key, value)? {
+            return Ok(());
+        }
         Err(crate::components::units::not_settable(
             Self::variables(),
             key,
@@ -541,7 +589,9 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
 
     fn initialize(&mut self, time: f64) -> Result<(), ModelError> {
         self.valve.validate()?;
+        self.shape.validate(self.valve.discharge_coefficient)?;
         let t_ref = self.scales().t_ref;
+        self.stop = StopCounts::default();
         self.vented = 0.0;
         self.means = None;
         self.last = LastEvents::at(time);
@@ -587,7 +637,10 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
         };
         self.sync_from_sim();
         for e in &events {
-            self.last.record(e.kind, e.time * t_ref);
+            if e.side == Side::Lower {
+                self.last.record(e.kind, e.time * t_ref);
+            }
+            self.stop.record(e.kind, e.side);
         }
         let event_time = result?;
         // The step ended at the event instant, if it stopped early.
@@ -606,6 +659,7 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
                 } else {
                     Mode::Flight
                 },
+                contact: first.side,
                 ..before
             });
         }

@@ -250,7 +250,7 @@ impl ValveSiFmu {
     fn describe(&self, e: &Event<3>) -> String {
         let (b, a) = (self.scales.to_si(&e.before), self.scales.to_si(&e.after));
         let t = e.time * self.scales.t_ref;
-        event_message(e.kind, t, &b, &a, &["m", "m/s", "Pa"])
+        event_message(e.kind, e.side, t, &b, &a, &["m", "m/s", "Pa"])
     }
 }
 

@@ -10,11 +10,14 @@ use crate::fmi::variables::{
     Variability, Variable, calculated_parameter, counter, enumeration, input, output, output_state,
     parameter, time, with_unit,
 };
+use serde::{Deserialize, Serialize};
+
 use crate::hydraulics::scaling::{self, Scales};
-use crate::hydraulics::{PoppetValve, VolumeValve};
+use crate::hydraulics::si_params::SiShape;
+use crate::hydraulics::{PoppetValve, SiError, VolumeValve};
 use crate::solver::Tolerances;
 
-use super::units::{MODE, si};
+use super::units::{MODE, SWITCH, enumeration_parameter, si};
 
 /// Every quantity of an SI FMU.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -67,6 +70,21 @@ pub enum SiVar {
     LastReleaseTime,
     ImpactIndicator,
     ReleaseIndicator,
+    // A real valve (hydraulics.md §6).
+    LiftStop,
+    MaxLift,
+    StopRestitution,
+    AreaCoefficient1,
+    AreaCoefficient2,
+    AreaCoefficient3,
+    AreaCapped,
+    AreaCap,
+    DischargeCoefficient1,
+    DischargeCoefficient2,
+    Y1Max,
+    StopImpactCount,
+    StopBypassCount,
+    StopReleaseCount,
 }
 
 const EX: PoppetValve = PoppetValve::EXAMPLE;
@@ -289,7 +307,7 @@ pub const MODE_ROW: Variable<SiVar> = enumeration(
     "mode",
     51,
     MODE.name,
-    "flight (off the seat) or stick (resting on the seat)",
+    "flight (off the seat and the stop), stick (resting on the seat) or at_stop (resting against the lift stop)",
 );
 pub const IMPACT_COUNT: Variable<SiVar> = counter(
     SiVar::ImpactCount,
@@ -309,6 +327,304 @@ pub const RELEASE_COUNT: Variable<SiVar> = counter(
     54,
     "number of releases from the seat so far",
 );
+
+// A real valve's shape (hydraulics.md §6), with y = x/max_lift: the lift stop, the effective-area
+// factor f(x) = min(area_cap, 1 + a1*y + a2*y^2 + a3*y^3) of the pressure force and the discharge
+// coefficient Cd(x) = b0 + b1*y + b2*y^2 (b0 = discharge_coefficient). The defaults are the thesis
+// valve: no stop, f = 1, constant Cd. A stop or cap switched off keeps its value, unused.
+const SH: ShapeSettings = ShapeSettings::THESIS;
+
+pub const LIFT_STOP: Variable<SiVar> = enumeration_parameter(
+    SiVar::LiftStop,
+    "lift_stop",
+    80,
+    SWITCH.name,
+    0,
+    "whether the plug has a lift stop at max_lift (off: the thesis valve, no stop)",
+);
+pub const MAX_LIFT: Variable<SiVar> = shown(
+    parameter(
+        SiVar::MaxLift,
+        "max_lift",
+        81,
+        SH.max_lift,
+        "lift stop x_max (> 0), used with lift_stop = on; also the scale of y = x/max_lift in f and Cd",
+    ),
+    "m",
+    "mm",
+);
+pub const STOP_RESTITUTION: Variable<SiVar> = si(
+    parameter(
+        SiVar::StopRestitution,
+        "stop_restitution",
+        82,
+        SH.stop_restitution,
+        "coefficient of restitution r_s at the lift stop (0 < r_s < 1)",
+    ),
+    "1",
+);
+pub const AREA_COEFFICIENT_1: Variable<SiVar> = si(
+    parameter(
+        SiVar::AreaCoefficient1,
+        "area_coefficient_1",
+        83,
+        SH.area_coefficients[0],
+        "a1 of the effective-area factor f = 1 + a1*y + a2*y^2 + a3*y^3 (needs lift_stop = on; f > 0 on [0, max_lift])",
+    ),
+    "1",
+);
+pub const AREA_COEFFICIENT_2: Variable<SiVar> = si(
+    parameter(
+        SiVar::AreaCoefficient2,
+        "area_coefficient_2",
+        84,
+        SH.area_coefficients[1],
+        "a2 of the effective-area factor (needs lift_stop = on)",
+    ),
+    "1",
+);
+pub const AREA_COEFFICIENT_3: Variable<SiVar> = si(
+    parameter(
+        SiVar::AreaCoefficient3,
+        "area_coefficient_3",
+        85,
+        SH.area_coefficients[2],
+        "a3 of the effective-area factor (needs lift_stop = on)",
+    ),
+    "1",
+);
+pub const AREA_CAPPED: Variable<SiVar> = enumeration_parameter(
+    SiVar::AreaCapped,
+    "area_capped",
+    86,
+    SWITCH.name,
+    0,
+    "whether the effective-area factor is capped at area_cap (off: no cap)",
+);
+pub const AREA_CAP: Variable<SiVar> = si(
+    parameter(
+        SiVar::AreaCap,
+        "area_cap",
+        87,
+        SH.area_cap,
+        "cap f_max of the effective-area factor (>= 1), used with area_capped = on",
+    ),
+    "1",
+);
+pub const DISCHARGE_COEFFICIENT_1: Variable<SiVar> = si(
+    parameter(
+        SiVar::DischargeCoefficient1,
+        "discharge_coefficient_1",
+        88,
+        SH.discharge_coefficients[0],
+        "b1 of the discharge coefficient Cd = b0 + b1*y + b2*y^2, b0 = discharge_coefficient (needs lift_stop = on; Cd > 0 on [0, max_lift])",
+    ),
+    "1",
+);
+pub const DISCHARGE_COEFFICIENT_2: Variable<SiVar> = si(
+    parameter(
+        SiVar::DischargeCoefficient2,
+        "discharge_coefficient_2",
+        89,
+        SH.discharge_coefficients[1],
+        "b2 of the discharge coefficient (needs lift_stop = on)",
+    ),
+    "1",
+);
+pub const Y1_MAX: Variable<SiVar> = si(
+    calculated_parameter(
+        SiVar::Y1Max,
+        "y1_max",
+        90,
+        "scaled lift stop max_lift/x_ref (the stop with lift_stop = on)",
+    ),
+    "1",
+);
+pub const STOP_IMPACT_COUNT: Variable<SiVar> = counter(
+    SiVar::StopImpactCount,
+    "stop_impact_count",
+    91,
+    "number of ordinary impacts at the lift stop so far (impact_count counts the seat's)",
+);
+pub const STOP_BYPASS_COUNT: Variable<SiVar> = counter(
+    SiVar::StopBypassCount,
+    "stop_bypass_count",
+    92,
+    "number of chatter bypasses at the lift stop (entering at_stop) so far",
+);
+pub const STOP_RELEASE_COUNT: Variable<SiVar> = counter(
+    SiVar::StopReleaseCount,
+    "stop_release_count",
+    93,
+    "number of releases from the lift stop so far",
+);
+
+/// The shape as an FMU holds it: the switches and the values behind them (a stop or cap
+/// switched off keeps its value). [`ShapeSettings::si_shape`] is the physics' form.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ShapeSettings {
+    pub lift_stop: bool,
+    pub max_lift: f64,
+    pub stop_restitution: f64,
+    pub area_coefficients: [f64; 3],
+    pub area_capped: bool,
+    pub area_cap: f64,
+    pub discharge_coefficients: [f64; 2],
+}
+
+impl ShapeSettings {
+    /// The thesis valve (switches off) with the values a switch turns on: a 10 mm stop
+    /// (illustrative, as hydraulics.md §6's worked case) and a cap of 2.
+    pub const THESIS: ShapeSettings = ShapeSettings {
+        lift_stop: false,
+        max_lift: 0.01,
+        stop_restitution: SiShape::THESIS.stop_restitution,
+        area_coefficients: SiShape::THESIS.area_coefficients,
+        area_capped: false,
+        area_cap: 2.0,
+        discharge_coefficients: SiShape::THESIS.discharge_coefficients,
+    };
+
+    /// The physics' shape: infinite stop and cap where switched off.
+    pub fn si_shape(&self) -> SiShape {
+        SiShape {
+            max_lift: if self.lift_stop {
+                self.max_lift
+            } else {
+                f64::INFINITY
+            },
+            stop_restitution: self.stop_restitution,
+            area_coefficients: self.area_coefficients,
+            area_cap: if self.area_capped {
+                self.area_cap
+            } else {
+                f64::INFINITY
+            },
+            discharge_coefficients: self.discharge_coefficients,
+        }
+    }
+
+    /// The value of a Real shape parameter; `None` for other keys.
+    pub fn real(&self, key: SiVar) -> Option<f64> {
+        Some(match key {
+            SiVar::MaxLift => self.max_lift,
+            SiVar::StopRestitution => self.stop_restitution,
+            SiVar::AreaCoefficient1 => self.area_coefficients[0],
+            SiVar::AreaCoefficient2 => self.area_coefficients[1],
+            SiVar::AreaCoefficient3 => self.area_coefficients[2],
+            SiVar::AreaCap => self.area_cap,
+            SiVar::DischargeCoefficient1 => self.discharge_coefficients[0],
+            SiVar::DischargeCoefficient2 => self.discharge_coefficients[1],
+            _ => return None,
+        })
+    }
+
+    /// The value of a switch (0 off, 1 on); `None` for other keys.
+    pub fn switch(&self, key: SiVar) -> Option<i32> {
+        match key {
+            SiVar::LiftStop => Some(i32::from(self.lift_stop)),
+            SiVar::AreaCapped => Some(i32::from(self.area_capped)),
+            _ => None,
+        }
+    }
+
+    /// Sets a Real shape parameter, checking its own domain (the conditions that involve
+    /// several, f > 0 and Cd > 0 on [0, max_lift], at [`ShapeSettings::validate`]);
+    /// `Ok(false)` for a key that is not one.
+    pub fn set_real(&mut self, key: SiVar, value: f64) -> Result<bool, ModelError> {
+        let refuse = |name, unit, domain| {
+            Err(ModelError::from(SiError {
+                name,
+                value,
+                unit,
+                domain,
+            }))
+        };
+        let slot = match key {
+            SiVar::MaxLift if !(value.is_finite() && value > 0.0) => {
+                return refuse("max_lift", "m", "max_lift > 0 m");
+            }
+            SiVar::StopRestitution if !(value > 0.0 && value < 1.0) => {
+                return refuse("stop_restitution", "1", "0 < stop_restitution < 1");
+            }
+            SiVar::AreaCap if !(value.is_finite() && value >= 1.0) => {
+                return refuse("area_cap", "1", "area_cap >= 1");
+            }
+            SiVar::MaxLift => &mut self.max_lift,
+            SiVar::StopRestitution => &mut self.stop_restitution,
+            SiVar::AreaCoefficient1 => &mut self.area_coefficients[0],
+            SiVar::AreaCoefficient2 => &mut self.area_coefficients[1],
+            SiVar::AreaCoefficient3 => &mut self.area_coefficients[2],
+            SiVar::AreaCap => &mut self.area_cap,
+            SiVar::DischargeCoefficient1 => &mut self.discharge_coefficients[0],
+            SiVar::DischargeCoefficient2 => &mut self.discharge_coefficients[1],
+            _ => return Ok(false),
+        };
+        if !value.is_finite() {
+            return Err(ModelError(format!(
+                "{key:?} = {value} is not a finite number"
+            )));
+        }
+        *slot = value;
+        Ok(true)
+    }
+
+    /// Sets a switch (0 off, 1 on); `Ok(false)` for a key that is not one.
+    pub fn set_switch(&mut self, key: SiVar, value: i32) -> Result<bool, ModelError> {
+        let (slot, name) = match key {
+            SiVar::LiftStop => (&mut self.lift_stop, "lift_stop"),
+            SiVar::AreaCapped => (&mut self.area_capped, "area_capped"),
+            _ => return Ok(false),
+        };
+        *slot = super::units::item_of(&SWITCH, name, value)?.value == 1;
+        Ok(true)
+    }
+
+    /// The whole shape's domain with the closed-valve discharge coefficient `b0`
+    /// (`SiShape::validate`: the parameter, its value and unit), and that polynomials are
+    /// only given with a stop (they are in y = x/max_lift).
+    pub fn validate(&self, b0: f64) -> Result<(), ModelError> {
+        if !self.lift_stop {
+            let given = [
+                ("area_coefficient_1", self.area_coefficients[0]),
+                ("area_coefficient_2", self.area_coefficients[1]),
+                ("area_coefficient_3", self.area_coefficients[2]),
+                ("discharge_coefficient_1", self.discharge_coefficients[0]),
+                ("discharge_coefficient_2", self.discharge_coefficients[1]),
+            ];
+            if let Some((name, value)) = given.iter().find(|(_, v)| *v != 0.0) {
+                return Err(ModelError(format!(
+                    "{name} = {value} needs lift_stop = on: the polynomials are in y = x/max_lift"
+                )));
+            }
+        }
+        self.si_shape().validate(b0).map_err(ModelError::from)
+    }
+
+    /// The settings of a physics' shape (switched off where infinite; the values behind an
+    /// off switch are the defaults').
+    pub fn of(shape: &SiShape) -> Self {
+        let mut out = ShapeSettings {
+            stop_restitution: shape.stop_restitution,
+            area_coefficients: shape.area_coefficients,
+            discharge_coefficients: shape.discharge_coefficients,
+            ..Self::THESIS
+        };
+        if shape.max_lift.is_finite() {
+            (out.lift_stop, out.max_lift) = (true, shape.max_lift);
+        }
+        if shape.area_cap.is_finite() {
+            (out.area_capped, out.area_cap) = (true, shape.area_cap);
+        }
+        out
+    }
+}
+
+impl Default for ShapeSettings {
+    fn default() -> Self {
+        Self::THESIS
+    }
+}
 
 /// The time (s) of the last event of a kind, a discrete output that changes only at a
 /// communication point (the time is the event's inside the step, from the simulator's event
@@ -445,6 +761,20 @@ pub fn set_valve_parameter(
     copy.validate()?;
     *v = copy;
     Ok(true)
+}
+
+/// A calculated parameter (groups and scales, convention x_ref = x0/10) by key; β needs the
+/// volume and is `None` without one, y1_max the shape.
+pub fn calculated_with_shape(
+    v: &PoppetValve,
+    shape: &ShapeSettings,
+    volume: Option<(f64, f64)>,
+    key: SiVar,
+) -> Option<f64> {
+    if key == SiVar::Y1Max {
+        return Some(shape.max_lift / Scales::of(v).x_ref);
+    }
+    calculated(v, volume, key)
 }
 
 /// A calculated parameter (groups and scales, convention x_ref = x0/10) by key; β needs the

@@ -6,6 +6,7 @@ use crate::fmi::description::{DisplayUnit, EnumerationType, Item, Unit};
 use crate::fmi::model_interface::ModelError;
 use crate::fmi::variables::{VarType, Variable, input, parameter, with_unit};
 use crate::hydraulics::line::LineParams;
+use crate::model::Side;
 
 /// A variable in one of [`SI_UNITS`], without a display unit.
 pub const fn si<K: Copy>(v: Variable<K>, unit: &'static str) -> Variable<K> {
@@ -92,7 +93,8 @@ const SI_UNIT_LIST: [Unit; 14] = [
     unit("Pa.s/m3", 1, -4, -1, &[]),
 ];
 
-/// The valve's mode: the values `crate::sim::Mode` maps to in every FMU.
+/// The valve's mode: the values `crate::sim::Mode` and the contact side map to in every FMU.
+/// Items 0 and 1 are the thesis valve's; a real valve's stop adds 2 (hydraulics.md §6).
 pub const MODE: EnumerationType = EnumerationType {
     name: "Mode",
     description: "where the plug is",
@@ -100,28 +102,105 @@ pub const MODE: EnumerationType = EnumerationType {
         Item {
             name: "flight",
             value: 0,
-            description: "off the seat",
+            description: "off the seat (and off the stop)",
         },
         Item {
             name: "stick",
             value: 1,
             description: "resting on the seat",
         },
+        Item {
+            name: "at_stop",
+            value: 2,
+            description: "resting against the lift stop",
+        },
     ],
 };
 
-/// The value of a mode in the [`MODE`] enumeration.
-pub fn mode_value(mode: crate::sim::Mode) -> i32 {
-    match mode {
-        crate::sim::Mode::Flight => 0,
-        crate::sim::Mode::Stick => 1,
+/// The value of a mode in the [`MODE`] enumeration: resting on the seat (`Side::Lower`) is
+/// `stick`, against the stop (`Side::Upper`) `at_stop`.
+pub fn mode_value(mode: crate::sim::Mode, side: Side) -> i32 {
+    match (mode, side) {
+        (crate::sim::Mode::Flight, _) => 0,
+        (crate::sim::Mode::Stick, Side::Lower) => 1,
+        (crate::sim::Mode::Stick, Side::Upper) => 2,
     }
 }
 
-/// An event as the `logEvents` category shows it (the fmpy tests parse `<kind> at t = <time>:`):
-/// the state before and after, each value followed by its unit (none when dimensionless).
+/// A valve feature switched off or on (the lift stop, the cap of the effective-area factor):
+/// an Enumeration rather than a Real sentinel, since "none" is no number (XML holds no inf).
+pub const SWITCH: EnumerationType = EnumerationType {
+    name: "Switch",
+    description: "a feature of the valve, off or on",
+    items: &[
+        Item {
+            name: "off",
+            value: 0,
+            description: "the feature is absent (its value parameters are kept but unused)",
+        },
+        Item {
+            name: "on",
+            value: 1,
+            description: "the feature is present, with its value parameters",
+        },
+    ],
+};
+
+/// The events at the lift stop, counted apart from the seat's (the simulator counts both
+/// surfaces together): an FMU shows the seat's as `impact_count` etc., as for the thesis
+/// valve, and these as `stop_impact_count` etc.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct StopCounts {
+    pub impacts: u64,
+    pub bypasses: u64,
+    pub releases: u64,
+}
+
+impl StopCounts {
+    /// Counts an event if it is at the stop.
+    pub fn record(&mut self, kind: crate::sim::EventKind, side: Side) {
+        if side != Side::Upper {
+            return;
+        }
+        match kind {
+            crate::sim::EventKind::Impact => self.impacts += 1,
+            crate::sim::EventKind::Bypass => self.bypasses += 1,
+            crate::sim::EventKind::Release => self.releases += 1,
+            crate::sim::EventKind::Settle => {}
+        }
+    }
+
+    /// Uncounts an event (for the counts before an instant's events).
+    pub fn unrecord(&mut self, kind: crate::sim::EventKind, side: Side) {
+        if side != Side::Upper {
+            return;
+        }
+        let n = match kind {
+            crate::sim::EventKind::Impact => &mut self.impacts,
+            crate::sim::EventKind::Bypass => &mut self.bypasses,
+            crate::sim::EventKind::Release => &mut self.releases,
+            crate::sim::EventKind::Settle => return,
+        };
+        *n = n.saturating_sub(1);
+    }
+
+    /// The seat's counts: the simulator's (both surfaces) less these.
+    pub fn seat(&self, all: crate::sim::Counts) -> crate::sim::Counts {
+        crate::sim::Counts {
+            impacts: all.impacts.saturating_sub(self.impacts),
+            bypasses: all.bypasses.saturating_sub(self.bypasses),
+            releases: all.releases.saturating_sub(self.releases),
+            ..all
+        }
+    }
+}
+
+/// An event as the `logEvents` category shows it (the fmpy tests parse `<kind> at t = <time>:`,
+/// `stop <kind> at t = <time>:` at the lift stop): the state before and after, each value
+/// followed by its unit (none when dimensionless).
 pub fn event_message(
     kind: crate::sim::EventKind,
+    side: Side,
     time: f64,
     before: &[f64],
     after: &[f64],
@@ -141,8 +220,12 @@ pub fn event_message(
             .collect::<Vec<_>>()
             .join(", ")
     };
+    let at = match side {
+        Side::Lower => "",
+        Side::Upper => "stop ",
+    };
     format!(
-        "{} at t = {time:.17e}: ({}) -> ({})",
+        "{at}{} at t = {time:.17e}: ({}) -> ({})",
         kind.name(),
         state(before),
         state(after)

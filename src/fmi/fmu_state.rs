@@ -13,8 +13,8 @@ use serde::de::DeserializeOwned;
 pub const MAGIC: &[u8; 8] = b"RVFMUST\0";
 /// Bumped when a serialized part changes (2: the simulator keeps the state at a located impact;
 /// 3: the progress guard in the options, the constraint surface of a contact and an event, the
-/// valve's shape).
-pub const FORMAT_VERSION: u32 = 3;
+/// valve's shape; 4: the valve FMUs' shape settings, contact side and stop counters).
+pub const FORMAT_VERSION: u32 = 4;
 
 fn take<'a>(bytes: &mut &'a [u8], n: usize, what: &str) -> Result<&'a [u8], String> {
     if bytes.len() < n {

@@ -15,7 +15,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::model::{
-    DomainError, LIFT, State, VELOCITY, ValveParams, bypass, flight, impact, stick,
+    Constraint, Constraints, DomainError, LIFT, State, Switching, VELOCITY, ValveParams,
+    ValveShape, bypass, flight, impact, stick,
 };
 use crate::sim::HybridModel;
 
@@ -54,22 +55,87 @@ impl Inlet {
 }
 
 /// The valve at a port: its dimensionless parameters (κ, δ, r, ε of model.md; β and q do not
-/// enter) and its inlet.
+/// enter), its inlet and, for a real valve, its shape (hydraulics.md §6).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PortValve {
     pub params: ValveParams,
     pub inlet: Inlet,
+    /// A real valve's stop, flow force and discharge; `None` is the thesis valve, run on the
+    /// thesis's own code path (as `crate::model::ReliefValve`'s).
+    #[serde(default)]
+    pub shape: Option<ValveShape>,
 }
 
 impl PortValve {
-    /// The 3-D valve state of model.md at the mechanical state `y`.
-    pub fn valve_state(&self, y: &State<2>) -> State<3> {
-        State::<3>::new(y[LIFT], y[VELOCITY], self.inlet.pressure(y[LIFT]))
+    /// The opening the flow sees, `g(y1)·y1` (`y1` for the thesis valve): what the line end's
+    /// quadratic takes as the lift.
+    fn opening(&self, lift: f64) -> f64 {
+        match &self.shape {
+            None => lift,
+            Some(shape) => shape.discharge_factor(lift) * lift,
+        }
     }
 
-    /// The valve flow `y1·√y3` (dimensionless; times q_ref in SI).
+    /// The 3-D valve state of model.md at the mechanical state `y`.
+    pub fn valve_state(&self, y: &State<2>) -> State<3> {
+        State::<3>::new(
+            y[LIFT],
+            y[VELOCITY],
+            self.inlet.pressure(self.opening(y[LIFT])),
+        )
+    }
+
+    /// The valve flow `g(y1)·y1·√y3` (dimensionless; times q_ref in SI).
     pub fn valve_flow(&self, y: &State<2>) -> f64 {
-        flight::valve_flow(&self.valve_state(y))
+        match &self.shape {
+            None => flight::valve_flow(&self.valve_state(y)),
+            Some(shape) => flight::shaped_valve_flow(shape, &self.valve_state(y)),
+        }
+    }
+
+    /// The stop, where the valve has one.
+    fn stop(&self) -> Option<Constraint> {
+        match &self.shape {
+            Some(s) if s.has_stop() => Some(Constraint::stop(s.max_lift, s.stop_restitution)),
+            _ => None,
+        }
+    }
+
+    /// The seat and, with a shape that has one, the stop (the thesis valve keeps the
+    /// contract's default, the seat alone).
+    fn surfaces(&self, default: Constraints) -> Constraints {
+        match self.stop() {
+            None => default,
+            Some(stop) => Constraints {
+                lower: Constraint::seat(self.params.r),
+                upper: Some(stop),
+            },
+        }
+    }
+
+    /// The lifts where the effective-area factor meets its cap.
+    fn cap_switching(&self) -> Switching {
+        let Some(shape) = &self.shape else {
+            return Switching::NONE;
+        };
+        let (values, count) = shape.cap_lifts();
+        Switching {
+            component: LIFT,
+            values,
+            count,
+        }
+    }
+
+    /// Refuses a lift past the stop (beyond rounding, as `ReliefValve::check_state`).
+    fn check_stop(&self, lift: f64) -> Result<(), DomainError> {
+        match self.stop() {
+            Some(stop) if lift > stop.position * (1.0 + 8.0 * f64::EPSILON) => Err(DomainError {
+                name: "lift",
+                value: lift,
+                domain: "lift <= max_lift",
+            }),
+            _ => Ok(()),
+        }
     }
 
     /// The pressure `y3` at the inlet (dimensionless; times p_ref in SI).
@@ -78,11 +144,35 @@ impl PortValve {
     }
 
     fn accel(&self, y: &State<2>) -> f64 {
-        flight::acceleration(&self.params, &self.valve_state(y))
+        match &self.shape {
+            None => flight::acceleration(&self.params, &self.valve_state(y)),
+            Some(shape) => flight::shaped_acceleration(&self.params, shape, &self.valve_state(y)),
+        }
     }
 }
 
 impl HybridModel<2> for PortValve {
+    fn constraints(&self) -> Constraints {
+        self.surfaces(Constraints {
+            lower: Constraint::seat(f64::NAN),
+            upper: None,
+        })
+    }
+
+    fn upper_bypass(&self, y: &State<2>) -> bypass::BypassVerdict<2> {
+        let Some(stop) = self.stop() else {
+            return bypass::BypassVerdict::NotAccumulating;
+        };
+        let p = &self.params;
+        bypass::decide_at(&stop, y, &self.flight_field(y), p.bypass_tolerance, |s| {
+            self.accel(s)
+        })
+    }
+
+    fn switching(&self) -> Switching {
+        self.cap_switching()
+    }
+
     fn flight_field(&self, y: &State<2>) -> State<2> {
         State::<2>::new(y[VELOCITY], self.accel(y))
     }
@@ -134,7 +224,7 @@ impl HybridModel<2> for PortValve {
         if !y[VELOCITY].is_finite() {
             return d("velocity", y[VELOCITY], "finite");
         }
-        Ok(())
+        self.check_stop(y[LIFT])
     }
 }
 
@@ -159,6 +249,24 @@ fn with_vented(m: State<2>, vented: f64) -> State<3> {
 }
 
 impl HybridModel<3> for VentingValve {
+    fn constraints(&self) -> Constraints {
+        self.0.constraints()
+    }
+
+    fn upper_bypass(&self, y: &State<3>) -> bypass::BypassVerdict<3> {
+        let Some(stop) = self.0.stop() else {
+            return bypass::BypassVerdict::NotAccumulating;
+        };
+        let p = &self.0.params;
+        bypass::decide_at(&stop, y, &self.flight_field(y), p.bypass_tolerance, |s| {
+            self.acceleration(s)
+        })
+    }
+
+    fn switching(&self) -> Switching {
+        self.0.cap_switching()
+    }
+
     fn flight_field(&self, y: &State<3>) -> State<3> {
         let m = mechanical(y);
         with_vented(self.0.flight_field(&m), self.0.valve_flow(&m))

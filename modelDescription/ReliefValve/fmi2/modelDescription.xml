@@ -1,12 +1,13 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ReliefValve" guid="{c7c085b1-5133-b193-26f8-44e2d74f9fd3}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="ReliefValve" guid="{eb08a652-9011-3b2e-46de-39fd8ba7d9eb}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="ReliefValve" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="ReliefValve" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canHandleVariableCommunicationStepSize="true"/>
   <TypeDefinitions>
     <SimpleType name="Mode" description="where the plug is">
       <Enumeration>
-        <Item name="flight" value="0" description="off the seat"/>
+        <Item name="flight" value="0" description="off the seat (and off the stop)"/>
         <Item name="stick" value="1" description="resting on the seat"/>
+        <Item name="at_stop" value="2" description="resting against the lift stop"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>

@@ -1,11 +1,12 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ReliefValve" instantiationToken="{73de4ef1-febb-117a-d9e2-be1bcbef1af7}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ReliefValve" instantiationToken="{236c06f5-1a01-8a8c-f30d-e4c0922a700f}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="ReliefValve" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="ReliefValve" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" canHandleVariableCommunicationStepSize="true" hasEventMode="true" mightReturnEarlyFromDoStep="true"/>
   <TypeDefinitions>
     <EnumerationType name="Mode" description="where the plug is">
-      <Item name="flight" value="0" description="off the seat"/>
+      <Item name="flight" value="0" description="off the seat (and off the stop)"/>
       <Item name="stick" value="1" description="resting on the seat"/>
+      <Item name="at_stop" value="2" description="resting against the lift stop"/>
     </EnumerationType>
   </TypeDefinitions>
   <LogCategories>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ReliefValvePressure" guid="{301bba38-5aee-f88d-1b3f-a503bc1b1331}" description="Direct spring-loaded relief valve driven by its inlet and back pressure (SI; Co-Simulation, inputs held over a step): valve flow, lift and mode out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ReliefValvePressure" guid="{681df131-6fae-d69a-cdb4-efbb21044265}" description="Direct spring-loaded relief valve driven by its inlet and back pressure (SI; Co-Simulation, inputs held over a step): valve flow, lift and mode out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ReliefValvePressure" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -55,8 +55,15 @@
   <TypeDefinitions>
     <SimpleType name="Mode" description="where the plug is">
       <Enumeration>
-        <Item name="flight" value="0" description="off the seat"/>
+        <Item name="flight" value="0" description="off the seat (and off the stop)"/>
         <Item name="stick" value="1" description="resting on the seat"/>
+        <Item name="at_stop" value="2" description="resting against the lift stop"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Switch" description="a feature of the valve, off or on">
+      <Enumeration>
+        <Item name="off" value="0" description="the feature is absent (its value parameters are kept but unused)"/>
+        <Item name="on" value="1" description="the feature is present, with its value parameters"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -129,6 +136,39 @@
     <ScalarVariable name="precompression" valueReference="28" description="spring precompression x0 = p_set*A/k" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
+    <ScalarVariable name="lift_stop" valueReference="80" description="whether the plug has a lift stop at max_lift (off: the thesis valve, no stop)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Switch" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="max_lift" valueReference="81" description="lift stop x_max (&gt; 0), used with lift_stop = on; also the scale of y = x/max_lift in f and Cd" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="stop_restitution" valueReference="82" description="coefficient of restitution r_s at the lift stop (0 &lt; r_s &lt; 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="area_coefficient_1" valueReference="83" description="a1 of the effective-area factor f = 1 + a1*y + a2*y^2 + a3*y^3 (needs lift_stop = on; f &gt; 0 on [0, max_lift])" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="area_coefficient_2" valueReference="84" description="a2 of the effective-area factor (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="area_coefficient_3" valueReference="85" description="a3 of the effective-area factor (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="area_capped" valueReference="86" description="whether the effective-area factor is capped at area_cap (off: no cap)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Switch" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="area_cap" valueReference="87" description="cap f_max of the effective-area factor (&gt;= 1), used with area_capped = on" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="discharge_coefficient_1" valueReference="88" description="b1 of the discharge coefficient Cd = b0 + b1*y + b2*y^2, b0 = discharge_coefficient (needs lift_stop = on; Cd &gt; 0 on [0, max_lift])" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="discharge_coefficient_2" valueReference="89" description="b2 of the discharge coefficient (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y1_max" valueReference="90" description="scaled lift stop max_lift/x_ref (the stop with lift_stop = on)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
     <ScalarVariable name="inlet_pressure" valueReference="31" description="pressure at the valve inlet, held over each step" causality="input" variability="continuous">
       <Real unit="Pa" displayUnit="bar" start="0"/>
     </ScalarVariable>
@@ -150,7 +190,7 @@
     <ScalarVariable name="velocity" valueReference="41" description="plug velocity v" causality="output" variability="continuous" initial="exact">
       <Real unit="m/s" displayUnit="mm/s" start="0" nominal="0.0176"/>
     </ScalarVariable>
-    <ScalarVariable name="mode" valueReference="51" description="flight (off the seat) or stick (resting on the seat)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="mode" valueReference="51" description="flight (off the seat and the stop), stick (resting on the seat) or at_stop (resting against the lift stop)" causality="output" variability="discrete" initial="calculated">
       <Enumeration declaredType="Mode"/>
     </ScalarVariable>
     <ScalarVariable name="impact_count" valueReference="52" description="number of ordinary impacts so far" causality="output" variability="discrete" initial="calculated">
@@ -171,21 +211,33 @@
     <ScalarVariable name="last_release_time" valueReference="62" description="time of the last release from the seat; the initialization time before the first" causality="output" variability="discrete" initial="calculated">
       <Real unit="s" displayUnit="ms"/>
     </ScalarVariable>
+    <ScalarVariable name="stop_impact_count" valueReference="91" description="number of ordinary impacts at the lift stop so far (impact_count counts the seat&apos;s)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="stop_bypass_count" valueReference="92" description="number of chatter bypasses at the lift stop (entering at_stop) so far" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="stop_release_count" valueReference="93" description="number of releases from the lift stop so far" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="23" dependencies="21 22 26"/>
-      <Unknown index="24" dependencies=""/>
-      <Unknown index="25" dependencies=""/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32" dependencies=""/>
-      <Unknown index="33" dependencies=""/>
-      <Unknown index="34" dependencies=""/>
+      <Unknown index="34" dependencies="32 33 37"/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="13"/>
@@ -196,16 +248,20 @@
       <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
       <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
       <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ReliefValvePressure" instantiationToken="{164bc2cd-4b64-57db-131b-2f5235005177}" description="Direct spring-loaded relief valve driven by its inlet and back pressure (SI; Co-Simulation, inputs held over a step): valve flow, lift and mode out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ReliefValvePressure" instantiationToken="{a23a34ea-77f4-0d4e-f8e8-fcbbdeb50f5e}" description="Direct spring-loaded relief valve driven by its inlet and back pressure (SI; Co-Simulation, inputs held over a step): valve flow, lift and mode out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ReliefValvePressure" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="true" mightReturnEarlyFromDoStep="true"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -54,8 +54,13 @@
   </UnitDefinitions>
   <TypeDefinitions>
     <EnumerationType name="Mode" description="where the plug is">
-      <Item name="flight" value="0" description="off the seat"/>
+      <Item name="flight" value="0" description="off the seat (and off the stop)"/>
       <Item name="stick" value="1" description="resting on the seat"/>
+      <Item name="at_stop" value="2" description="resting against the lift stop"/>
+    </EnumerationType>
+    <EnumerationType name="Switch" description="a feature of the valve, off or on">
+      <Item name="off" value="0" description="the feature is absent (its value parameters are kept but unused)"/>
+      <Item name="on" value="1" description="the feature is present, with its value parameters"/>
     </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
@@ -87,6 +92,17 @@
     <Float64 name="p_ref" valueReference="26" description="pressure scale k*x_ref/A" causality="calculatedParameter" variability="fixed" initial="calculated" unit="Pa" displayUnit="bar"/>
     <Float64 name="q_ref" valueReference="27" description="flow scale Cq*x_ref*sqrt(p_ref), Cq = Cd*pi*D*sqrt(2/rho)" causality="calculatedParameter" variability="fixed" initial="calculated" unit="m3/s" displayUnit="l/min"/>
     <Float64 name="precompression" valueReference="28" description="spring precompression x0 = p_set*A/k" causality="calculatedParameter" variability="fixed" initial="calculated" unit="m" displayUnit="mm"/>
+    <Enumeration name="lift_stop" valueReference="80" description="whether the plug has a lift stop at max_lift (off: the thesis valve, no stop)" causality="parameter" variability="fixed" initial="exact" declaredType="Switch" start="0"/>
+    <Float64 name="max_lift" valueReference="81" description="lift stop x_max (&gt; 0), used with lift_stop = on; also the scale of y = x/max_lift in f and Cd" causality="parameter" variability="fixed" initial="exact" unit="m" displayUnit="mm" start="0.01"/>
+    <Float64 name="stop_restitution" valueReference="82" description="coefficient of restitution r_s at the lift stop (0 &lt; r_s &lt; 1)" causality="parameter" variability="fixed" initial="exact" unit="1" start="0.8"/>
+    <Float64 name="area_coefficient_1" valueReference="83" description="a1 of the effective-area factor f = 1 + a1*y + a2*y^2 + a3*y^3 (needs lift_stop = on; f &gt; 0 on [0, max_lift])" causality="parameter" variability="fixed" initial="exact" unit="1" start="0"/>
+    <Float64 name="area_coefficient_2" valueReference="84" description="a2 of the effective-area factor (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact" unit="1" start="0"/>
+    <Float64 name="area_coefficient_3" valueReference="85" description="a3 of the effective-area factor (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact" unit="1" start="0"/>
+    <Enumeration name="area_capped" valueReference="86" description="whether the effective-area factor is capped at area_cap (off: no cap)" causality="parameter" variability="fixed" initial="exact" declaredType="Switch" start="0"/>
+    <Float64 name="area_cap" valueReference="87" description="cap f_max of the effective-area factor (&gt;= 1), used with area_capped = on" causality="parameter" variability="fixed" initial="exact" unit="1" start="2"/>
+    <Float64 name="discharge_coefficient_1" valueReference="88" description="b1 of the discharge coefficient Cd = b0 + b1*y + b2*y^2, b0 = discharge_coefficient (needs lift_stop = on; Cd &gt; 0 on [0, max_lift])" causality="parameter" variability="fixed" initial="exact" unit="1" start="0"/>
+    <Float64 name="discharge_coefficient_2" valueReference="89" description="b2 of the discharge coefficient (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact" unit="1" start="0"/>
+    <Float64 name="y1_max" valueReference="90" description="scaled lift stop max_lift/x_ref (the stop with lift_stop = on)" causality="calculatedParameter" variability="fixed" initial="calculated" unit="1"/>
     <Float64 name="inlet_pressure" valueReference="31" description="pressure at the valve inlet, held over each step" causality="input" variability="continuous" unit="Pa" displayUnit="bar" start="0"/>
     <Float64 name="back_pressure" valueReference="32" description="pressure at the valve outlet, held over each step" causality="input" variability="continuous" unit="Pa" displayUnit="bar" start="0"/>
     <Float64 name="valve_flow" valueReference="50" description="valve flow Qv = Cq*x*sqrt(p - p_back) (none backwards)" causality="output" variability="continuous" initial="calculated" unit="m3/s" displayUnit="l/min"/>
@@ -94,13 +110,16 @@
     <Float64 name="mean_flow" valueReference="56" description="mean of valve_flow over the last communication step (valve_flow before the first)" causality="output" variability="continuous" initial="calculated" unit="m3/s" displayUnit="l/min"/>
     <Float64 name="lift" valueReference="40" description="plug lift x above the seat (&gt;= 0)" causality="output" variability="continuous" initial="exact" unit="m" displayUnit="mm" start="0" nominal="4e-6"/>
     <Float64 name="velocity" valueReference="41" description="plug velocity v" causality="output" variability="continuous" initial="exact" unit="m/s" displayUnit="mm/s" start="0" nominal="0.0176"/>
-    <Enumeration name="mode" valueReference="51" description="flight (off the seat) or stick (resting on the seat)" causality="output" variability="discrete" initial="calculated" declaredType="Mode"/>
+    <Enumeration name="mode" valueReference="51" description="flight (off the seat and the stop), stick (resting on the seat) or at_stop (resting against the lift stop)" causality="output" variability="discrete" initial="calculated" declaredType="Mode"/>
     <Int32 name="impact_count" valueReference="52" description="number of ordinary impacts so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="bypass_count" valueReference="53" description="number of chatter bypasses so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="release_count" valueReference="54" description="number of releases from the seat so far" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="last_impact_time" valueReference="58" description="time of the last ordinary impact (the one impact_count counts); the initialization time before the first" causality="output" variability="discrete" initial="calculated" unit="s" displayUnit="ms"/>
     <Float64 name="last_bypass_time" valueReference="59" description="time of the last chatter bypass (entering stick); the initialization time before the first" causality="output" variability="discrete" initial="calculated" unit="s" displayUnit="ms"/>
     <Float64 name="last_release_time" valueReference="62" description="time of the last release from the seat; the initialization time before the first" causality="output" variability="discrete" initial="calculated" unit="s" displayUnit="ms"/>
+    <Int32 name="stop_impact_count" valueReference="91" description="number of ordinary impacts at the lift stop so far (impact_count counts the seat&apos;s)" causality="output" variability="discrete" initial="calculated"/>
+    <Int32 name="stop_bypass_count" valueReference="92" description="number of chatter bypasses at the lift stop (entering at_stop) so far" causality="output" variability="discrete" initial="calculated"/>
+    <Int32 name="stop_release_count" valueReference="93" description="number of releases from the lift stop so far" causality="output" variability="discrete" initial="calculated"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="50" dependencies="31 32 40"/>
@@ -115,6 +134,9 @@
     <Output valueReference="58" dependencies=""/>
     <Output valueReference="59" dependencies=""/>
     <Output valueReference="62" dependencies=""/>
+    <Output valueReference="91"/>
+    <Output valueReference="92"/>
+    <Output valueReference="93"/>
     <InitialUnknown valueReference="20"/>
     <InitialUnknown valueReference="21"/>
     <InitialUnknown valueReference="23"/>
@@ -123,6 +145,7 @@
     <InitialUnknown valueReference="26"/>
     <InitialUnknown valueReference="27"/>
     <InitialUnknown valueReference="28"/>
+    <InitialUnknown valueReference="90"/>
     <InitialUnknown valueReference="50"/>
     <InitialUnknown valueReference="55"/>
     <InitialUnknown valueReference="56"/>
@@ -133,5 +156,8 @@
     <InitialUnknown valueReference="58"/>
     <InitialUnknown valueReference="59"/>
     <InitialUnknown valueReference="62"/>
+    <InitialUnknown valueReference="91"/>
+    <InitialUnknown valueReference="92"/>
+    <InitialUnknown valueReference="93"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ReliefValveSI" guid="{80cf110b-04a0-f63d-9dcf-e500b9ca4460}" description="Direct spring-loaded relief valve with its upstream volume, in SI units (pump flow in, pressure and valve flow out); the thesis model through the exact scaling x_ref = x0/10" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="ReliefValveSI" guid="{c81ee4a0-2446-3ce3-2f34-2243096bf68a}" description="Direct spring-loaded relief valve with its upstream volume, in SI units (pump flow in, pressure and valve flow out); the thesis model through the exact scaling x_ref = x0/10" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="ReliefValveSI" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="ReliefValveSI" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
@@ -56,8 +56,9 @@
   <TypeDefinitions>
     <SimpleType name="Mode" description="where the plug is">
       <Enumeration>
-        <Item name="flight" value="0" description="off the seat"/>
+        <Item name="flight" value="0" description="off the seat (and off the stop)"/>
         <Item name="stick" value="1" description="resting on the seat"/>
+        <Item name="at_stop" value="2" description="resting against the lift stop"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -166,7 +167,7 @@
     <ScalarVariable name="q" valueReference="29" description="pump flow in the scaled variables, Q/q_ref: the thesis&apos;s bifurcation parameter" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="mode" valueReference="51" description="flight (off the seat) or stick (resting on the seat)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="mode" valueReference="51" description="flight (off the seat and the stop), stick (resting on the seat) or at_stop (resting against the lift stop)" causality="output" variability="discrete" initial="calculated">
       <Enumeration declaredType="Mode"/>
     </ScalarVariable>
     <ScalarVariable name="impact_count" valueReference="52" description="number of ordinary impacts so far" causality="output" variability="discrete" initial="calculated">

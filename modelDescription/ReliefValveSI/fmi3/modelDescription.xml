@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ReliefValveSI" instantiationToken="{fb3bbfe9-5339-4451-cd9f-d5eac278211a}" description="Direct spring-loaded relief valve with its upstream volume, in SI units (pump flow in, pressure and valve flow out); the thesis model through the exact scaling x_ref = x0/10" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ReliefValveSI" instantiationToken="{4988609d-c292-9860-2a83-abf3c59d1934}" description="Direct spring-loaded relief valve with its upstream volume, in SI units (pump flow in, pressure and valve flow out); the thesis model through the exact scaling x_ref = x0/10" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="ReliefValveSI" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="ReliefValveSI" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" canHandleVariableCommunicationStepSize="true" hasEventMode="true" mightReturnEarlyFromDoStep="true"/>
   <UnitDefinitions>
@@ -55,8 +55,9 @@
   </UnitDefinitions>
   <TypeDefinitions>
     <EnumerationType name="Mode" description="where the plug is">
-      <Item name="flight" value="0" description="off the seat"/>
+      <Item name="flight" value="0" description="off the seat (and off the stop)"/>
       <Item name="stick" value="1" description="resting on the seat"/>
+      <Item name="at_stop" value="2" description="resting against the lift stop"/>
     </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
@@ -100,7 +101,7 @@
     <Float64 name="der(pressure)" valueReference="45" description="pressure rate" causality="local" variability="continuous" initial="calculated" unit="Pa/s" displayUnit="bar/s" derivative="42" nominal="2.2e7"/>
     <Float64 name="valve_flow" valueReference="50" description="valve flow Qv = Cq*x*sqrt(p)" causality="output" variability="continuous" initial="calculated" unit="m3/s" displayUnit="l/min"/>
     <Float64 name="q" valueReference="29" description="pump flow in the scaled variables, Q/q_ref: the thesis&apos;s bifurcation parameter" causality="output" variability="continuous" initial="calculated" unit="1"/>
-    <Enumeration name="mode" valueReference="51" description="flight (off the seat) or stick (resting on the seat)" causality="output" variability="discrete" initial="calculated" declaredType="Mode"/>
+    <Enumeration name="mode" valueReference="51" description="flight (off the seat and the stop), stick (resting on the seat) or at_stop (resting against the lift stop)" causality="output" variability="discrete" initial="calculated" declaredType="Mode"/>
     <Int32 name="impact_count" valueReference="52" description="number of ordinary impacts so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="bypass_count" valueReference="53" description="number of chatter bypasses so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="release_count" valueReference="54" description="number of releases from the seat so far" causality="output" variability="discrete" initial="calculated"/>

@@ -76,7 +76,14 @@ impl crate::sim::Observer<3> for StepEvents {
 }
 
 fn describe(e: &Event<3>) -> String {
-    event_message(e.kind, e.time, e.before.as_slice(), e.after.as_slice(), &[])
+    event_message(
+        e.kind,
+        e.side,
+        e.time,
+        e.before.as_slice(),
+        e.after.as_slice(),
+        &[],
+    )
 }
 
 impl ValveFmu {
@@ -325,7 +332,7 @@ impl FmiModel for ValveFmu {
     fn get_integer(&self, key: Var) -> Result<i32, ModelError> {
         let (_, mode, counts) = self.visible();
         Ok(match key {
-            Var::Mode => crate::components::units::mode_value(mode),
+            Var::Mode => crate::components::units::mode_value(mode, crate::model::Side::Lower),
             Var::ImpactCount => saturating_i32(counts.impacts),
             Var::BypassCount => saturating_i32(counts.bypasses),
             Var::ReleaseCount => saturating_i32(counts.releases),
