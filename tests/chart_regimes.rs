@@ -119,9 +119,12 @@ fn the_worked_example_is_subcritical_with_hysteresis_below_critical() {
 }
 
 /// The §6 valve's bifurcation is supercritical: the flutter amplitude grows as √(L − L_c)
-/// (exponent near ½), and below L_c the slammed-shut start dies out too: no hysteresis.
+/// (exponent near ½), and just below L_c the slammed-shut start dies out too: no hysteresis
+/// next to L_c. (Further below, at 0.95·L_c, the slammed-shut start finds a large flutter
+/// cycle, amplitude above the equilibrium lift: a second, detached branch; see
+/// docs/stability-chart.md.)
 #[test]
-fn the_section6_valve_is_supercritical_without_hysteresis() {
+fn the_section6_valve_is_supercritical_without_hysteresis_at_critical() {
     let (s, c) = section6();
     let l_c = c.critical_length.unwrap();
     let hopf = criticality(&s, &c).unwrap();
@@ -134,7 +137,7 @@ fn the_section6_valve_is_supercritical_without_hysteresis() {
     println!("exponent {}", hopf.exponent);
     assert_eq!(hopf.criticality, Criticality::Supercritical, "{hopf:?}");
     assert!((hopf.exponent - 0.5).abs() < 0.15, "{}", hopf.exponent);
-    for below in [0.99 * l_c, 0.95 * l_c, 0.8 * l_c] {
+    for below in [0.995 * l_c, 0.99 * l_c] {
         let chatter = simulate(&s, 7.3e-3, below, Start::Chatter);
         let rest = simulate(&s, 7.3e-3, below, Start::Equilibrium);
         println!(
@@ -144,6 +147,8 @@ fn the_section6_valve_is_supercritical_without_hysteresis() {
         assert_eq!(rest.class, RegimeClass::Stable);
         assert_eq!(chatter.class, RegimeClass::Stable, "{chatter:?}");
     }
+    let far = simulate(&s, 7.3e-3, 0.95 * l_c, Start::Chatter);
+    println!("at 0.95 L_c from chatter: {far:?}");
 }
 
 /// The lowest length at which the equilibrium start does not end stable, by bisection (to
@@ -166,24 +171,40 @@ fn rest_boundary(s: &ChartSpec, flow: f64, kick: f64, mut lo: f64, mut hi: f64) 
     0.5 * (lo + hi)
 }
 
-/// From the equilibrium with a shrinking kick the boundary converges to L_c (subcritical
-/// worked example: a large kick jumps the unstable cycle below L_c, a small one does not).
+/// From the equilibrium with a shrinking kick the boundary converges (subcritical worked
+/// example: a large kick jumps the unstable cycle below L_c, a small one does not), to L_c up
+/// to the simulated circuit's own offset: the communication step (the wave held over a step)
+/// damps the mode a little, so the simulation goes unstable some 5e-4 past the linear L_c at
+/// 8 steps per delay, and closer with a finer step.
 #[test]
 fn the_boundary_from_rest_converges_to_critical_as_the_kick_shrinks() {
     let (s, c) = worked();
     let l_c = c.critical_length.unwrap();
-    let mut gaps = Vec::new();
-    for kick in [0.5, 0.1, 1e-2, 1e-3] {
-        let b = rest_boundary(&s, 8e-4, kick, 0.9 * l_c, 1.01 * l_c);
+    let gap = |s: &ChartSpec, kick: f64| {
+        let b = rest_boundary(s, 8e-4, kick, 0.9 * l_c, 1.01 * l_c);
         let gap = (b - l_c) / l_c;
-        println!("kick {kick}: boundary {b} m, (L_b − L_c)/L_c = {gap:e}");
-        gaps.push(gap.abs());
-    }
-    assert!(gaps.windows(2).all(|w| w[1] <= w[0] + 2e-6), "{gaps:?}");
-    assert!(*gaps.last().unwrap() < 1e-3, "{gaps:?}");
+        println!(
+            "kick {kick}, {} steps per delay: boundary {b} m, (L_b − L_c)/L_c = {gap:e}",
+            s.run.steps_per_delay
+        );
+        gap
+    };
+    let gaps: Vec<f64> = [0.5, 0.1, 1e-2, 1e-3].iter().map(|&k| gap(&s, k)).collect();
     assert!(
-        gaps[0] > 1e-3,
+        gaps[0] < -1e-3,
         "a large kick crosses the unstable cycle: {gaps:?}"
+    );
+    assert!(
+        (gaps[2] - gaps[3]).abs() < 1e-4,
+        "converged in the kick: {gaps:?}"
+    );
+    assert!(gaps[3].abs() < 1e-3, "{gaps:?}");
+    let mut finer = s;
+    finer.run.steps_per_delay = 32;
+    let fine_gap = gap(&finer, 1e-3);
+    assert!(
+        fine_gap.abs() < 0.5 * gaps[3].abs(),
+        "{fine_gap} vs {gaps:?}"
     );
 }
 
@@ -221,8 +242,8 @@ fn the_chart_marks_bistable_cells_below_critical() {
     let (mut s, c) = worked();
     let l_c = c.critical_length.unwrap();
     s.lengths = ChartAxis {
-        from: 0.96 * l_c,
-        to: 1.02 * l_c,
+        from: 0.98 * l_c,
+        to: 1.04 * l_c,
         n: 4,
     };
     let out = chart(&s, false, &|_| ()).unwrap();

@@ -18,7 +18,7 @@
 //! **Classification** from the second half of the run. Returns are the falling crossings of
 //! the lift through the equilibrium lift; each carries its interval, its peak and trough
 //! (parabolic through the three samples about the extremum) and the impacts since the last.
-//! - impacts in the second half → [`RegimeClass::Chatter`], periodic when every return's
+//! - impacts (on the seat or the stop) in the second half → [`RegimeClass::Chatter`], periodic when every return's
 //!   interval, peak and impacts repeat those `p` returns earlier (to `period_tol`);
 //! - the plug held on the stop through the last quarter → [`RegimeClass::OnStop`];
 //! - else the mean half peak-to-peak lift of the returns in the last quarter over that of the
@@ -40,6 +40,7 @@ use super::linear::{model_gradient, valve_equilibrium};
 use super::{ChartError, ChartSpec};
 use crate::components::circuit_ends::TlmValve;
 use crate::components::si_variables::SiVar;
+use crate::fmi::model_interface::FmiModel;
 use crate::hydraulics::circuit::LineCircuit;
 use crate::hydraulics::moc_line::MocLine;
 use crate::hydraulics::tank::Tank;
@@ -353,7 +354,11 @@ fn vertex(a: f64, b: f64, c: f64) -> f64 {
 fn record(mut circuit: Circuit, section: f64, t_end: f64) -> Result<Record, String> {
     let h = circuit.step_size();
     let mut returns = Vec::new();
-    let impacts_now = |c: &Circuit| c.downstream.impacts().max(0) as u64;
+    // Impacts on the seat and on the stop alike.
+    let impacts_now = |c: &Circuit| {
+        let count = |key| c.downstream.fmu.get_integer(key).unwrap_or(0).max(0) as u64;
+        count(SiVar::ImpactCount) + count(SiVar::StopImpactCount)
+    };
     let mut x = [circuit.downstream.lift(); 3];
     let (mut peak, mut trough) = (f64::NEG_INFINITY, f64::INFINITY);
     let mut impacts_at_return = impacts_now(&circuit);
