@@ -84,3 +84,56 @@ fn every_variable_is_in_both_xmls_with_its_value_reference() {
     let fmi3 = (ADAPTERS[0].model_description)(Version::Fmi3).expect("generates");
     assert!(fmi3.contains("fmiVersion=\"3.0\""));
 }
+
+/// The real valve's rows (hydraulics.md §6) in both XMLs of every SI valve FMU, each with the
+/// unit of its table row (the switches with the declared type `Switch`), and `mode` with the
+/// item `at_stop`.
+#[test]
+fn the_valve_fmus_list_the_real_valve_rows_with_their_units() {
+    use relief_valve::components::by_identifier;
+    use relief_valve::components::si_variables as si;
+    let rows = [
+        si::LIFT_STOP,
+        si::MAX_LIFT,
+        si::STOP_RESTITUTION,
+        si::AREA_COEFFICIENT_1,
+        si::AREA_COEFFICIENT_2,
+        si::AREA_COEFFICIENT_3,
+        si::AREA_CAPPED,
+        si::AREA_CAP,
+        si::DISCHARGE_COEFFICIENT_1,
+        si::DISCHARGE_COEFFICIENT_2,
+        si::Y1_MAX,
+        si::STOP_IMPACT_COUNT,
+        si::STOP_BYPASS_COUNT,
+        si::STOP_RELEASE_COUNT,
+    ];
+    assert_eq!(si::MAX_LIFT.unit, Some("m"));
+    for id in ["ReliefValveSI", "ReliefValvePressure", "ReliefValveTLM"] {
+        let adapter = by_identifier(id).unwrap();
+        for version in [Version::Fmi2, Version::Fmi3] {
+            let xml = (adapter.model_description)(version).expect("generates");
+            for r in rows {
+                let needle = format!("name=\"{}\" valueReference=\"{}\"", r.name, r.vr);
+                let at = xml
+                    .find(&needle)
+                    .unwrap_or_else(|| panic!("{id}: {needle}"));
+                let end = match version {
+                    Version::Fmi2 => "</ScalarVariable>",
+                    Version::Fmi3 => "/>",
+                };
+                let element = &xml[at..at + xml[at..].find(end).unwrap()];
+                if let Some(unit) = r.unit {
+                    assert!(element.contains(&format!("unit=\"{unit}\"")), "{element}");
+                }
+                if let Some(t) = r.declared_type {
+                    assert!(
+                        element.contains(&format!("declaredType=\"{t}\"")),
+                        "{element}"
+                    );
+                }
+            }
+            assert!(xml.contains("name=\"at_stop\" value=\"2\""), "{id}");
+        }
+    }
+}

@@ -87,7 +87,25 @@ y3' = β·(q − y1·√y3)</pre>
 <p><b>Impact</b> when <i>y1</i> reaches 0 with <i>y2</i> &lt; 0: <i>y2</i> → −r·<i>y2</i>.</p>
 <p><b>Stick</b> (resting on the seat after complete chatter): <i>y1</i> = <i>y2</i> = 0, <i>y3' = β·q</i>;
 release when <i>y3</i> rises through δ, from (0, 0, δ).</p>
-<p>Output <code>valve_flow</code> = y1·√y3; <code>mode</code> 0 = flight, 1 = stick.</p>
+<p>Output <code>valve_flow</code> = y1·√y3; <code>mode</code> 0 = flight, 1 = stick, 2 = at_stop.</p>
+<h2>A real valve (optional)</h2>
+<p>With <code>lift_stop</code> = on (an Enumeration <code>Switch</code>, off by default: the thesis valve,
+bit for bit) the plug has a lift stop at <code>y1_max</code>: an impact there reverses the velocity with
+<code>r_s</code>, chatter against it is bypassed as on the seat (mirrored), and the plug rests against it
+(<code>mode</code> = at_stop) until the force into it falls through zero. With s = y1/y1_max the
+pressure force is f·y3, f = min(f_max, 1 + a1·s + a2·s² + a3·s³) (the cap with
+<code>area_capped</code> = on), and the flow g·y1·√y3, g = 1 + c1·s + c2·s². The SI FMUs take
+<code>max_lift</code> (m), <code>stop_restitution</code>, <code>area_coefficient_1..3</code>, <code>area_cap</code>
+and <code>discharge_coefficient_1..2</code> (b1, b2 of Cd = b0 + b1·y + b2·y², b0 =
+<code>discharge_coefficient</code>) and report <code>y1_max</code> = max_lift/x_ref. The domain (f &gt; 0 and
+Cd &gt; 0 on the lift range, the polynomials only with a stop) is checked at
+<code>ExitInitializationMode</code>, naming the parameter. Events at the stop are logged as
+<code>stop impact</code>, <code>stop bypass</code>, <code>stop release</code> and counted by
+<code>stop_impact_count</code>, <code>stop_bypass_count</code>, <code>stop_release_count</code>;
+<code>impact_count</code> etc. count the seat's. Model Exchange locates the stop with the same two
+indicators (the gap to the nearer surface; the release indicator of the surface the plug rests on); the
+cap of f is a kink without an event there (Co-Simulation locates it). A shaped valve provides no
+directional derivatives.</p>
 <h2>The chatter bypass</h2>
 <p>Impacts pushed onto the seat shrink by about <i>r</i> each and accumulate in finite time (complete
 chatter). At each impact the bypass map <i>Q</i> predicts the end of the sequence,

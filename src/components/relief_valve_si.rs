@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 
 use super::relief_valve::ValveFmu;
 use super::relief_valve::variables::Var;
-use super::si_variables::{self as si, SiVar};
-use super::units::{MODE, SI_UNITS, event_message};
+use super::si_variables::{self as si, ShapeSettings, SiVar};
+use super::units::{MODE, SI_UNITS, SWITCH, event_message};
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Variable, derivative, event_indicator, output_state, with_unit};
@@ -45,6 +45,17 @@ pub const VARIABLES: &[Variable<SiVar>] = &[
     si::P_REF,
     si::Q_REF,
     si::PRECOMPRESSION,
+    si::LIFT_STOP,
+    si::MAX_LIFT,
+    si::STOP_RESTITUTION,
+    si::AREA_COEFFICIENT_1,
+    si::AREA_COEFFICIENT_2,
+    si::AREA_COEFFICIENT_3,
+    si::AREA_CAPPED,
+    si::AREA_CAP,
+    si::DISCHARGE_COEFFICIENT_1,
+    si::DISCHARGE_COEFFICIENT_2,
+    si::Y1_MAX,
     si::si_input(
         SiVar::PumpFlow,
         "pump_flow",
@@ -131,6 +142,9 @@ pub const VARIABLES: &[Variable<SiVar>] = &[
     si::IMPACT_COUNT,
     si::BYPASS_COUNT,
     si::RELEASE_COUNT,
+    si::STOP_IMPACT_COUNT,
+    si::STOP_BYPASS_COUNT,
+    si::STOP_RELEASE_COUNT,
     with_unit(
         event_indicator(
             SiVar::ImpactIndicator,
@@ -166,14 +180,17 @@ pub const DESCRIPTION: Description = Description {
         step_size: 1e-5,
     },
     units: SI_UNITS,
-    enumerations: &[MODE],
+    enumerations: &[MODE, SWITCH],
 };
 
 /// The SI volume + valve: its SI parameters and start values, and the thesis model they map to.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ValveSiFmu {
     kind: Kind,
+    /// The SI parameters but the shape (thesis, so that each is checked on its own as it is set).
     si: VolumeValve,
+    /// A real valve's stop, flow force and discharge (hydraulics.md §6).
+    shape: ShapeSettings,
     pump_flow: f64,
     rtol: f64,
     atol: f64,
@@ -234,6 +251,23 @@ impl ValveSiFmu {
         ] {
             inner.set_real(key, value)?;
         }
+        // The shape in the scaled variables: y1_max = x_max/x_ref, c_i = b_i/b0.
+        let sh = &self.shape;
+        let b0 = self.si.valve.discharge_coefficient;
+        inner.set_integer(Var::LiftStop, i32::from(sh.lift_stop))?;
+        inner.set_integer(Var::AreaCapped, i32::from(sh.area_capped))?;
+        for (key, value) in [
+            (Var::Y1Max, sh.max_lift / scales.x_ref),
+            (Var::StopRestitution, sh.stop_restitution),
+            (Var::A1, sh.area_coefficients[0]),
+            (Var::A2, sh.area_coefficients[1]),
+            (Var::A3, sh.area_coefficients[2]),
+            (Var::FMax, sh.area_cap),
+            (Var::C1, sh.discharge_coefficients[0] / b0),
+            (Var::C2, sh.discharge_coefficients[1] / b0),
+        ] {
+            inner.set_real(key, value)?;
+        }
         inner.set_real(Var::Lift, self.start[0] / scales.x_ref)?;
         inner.set_real(Var::Velocity, self.start[1] / scales.v_ref())?;
         // Unless set, the pressure follows δ inside: exactly the release state (p_set/p_ref
@@ -274,6 +308,7 @@ impl FmiModel for ValveSiFmu {
         let mut fmu = Self {
             kind,
             si,
+            shape: ShapeSettings::THESIS,
             pump_flow: start(SiVar::PumpFlow),
             rtol: start(SiVar::Rtol),
             atol: start(SiVar::Atol),
@@ -302,7 +337,8 @@ impl FmiModel for ValveSiFmu {
             SiVar::Rtol => Some(self.rtol),
             SiVar::Atol => Some(self.atol),
             _ => si::valve_parameter(&self.si.valve, key)
-                .or_else(|| si::calculated(&self.si.valve, volume, key)),
+                .or_else(|| self.shape.real(key))
+                .or_else(|| si::calculated_with_shape(&self.si.valve, &self.shape, volume, key)),
         };
         value.ok_or_else(|| {
             ModelError(format!(
@@ -318,6 +354,11 @@ impl FmiModel for ValveSiFmu {
             SiVar::ImpactCount => Var::ImpactCount,
             SiVar::BypassCount => Var::BypassCount,
             SiVar::ReleaseCount => Var::ReleaseCount,
+            SiVar::StopImpactCount => Var::StopImpactCount,
+            SiVar::StopBypassCount => Var::StopBypassCount,
+            SiVar::StopReleaseCount => Var::StopReleaseCount,
+            SiVar::LiftStop => Var::LiftStop,
+            SiVar::AreaCapped => Var::AreaCapped,
             _ => {
                 return Err(crate::components::units::not_integer(
                     Self::variables(),
@@ -363,6 +404,7 @@ impl FmiModel for ValveSiFmu {
                 self.start[2] = value;
                 self.pressure_set = true;
             }
+            _ if self.shape.set_real(key, value)? => {}
             _ => {
                 if !si::set_valve_parameter(&mut self.si.valve, key, value)? {
                     return Err(crate::components::units::not_settable(
@@ -378,7 +420,10 @@ impl FmiModel for ValveSiFmu {
         self.rebuild()
     }
 
-    fn set_integer(&mut self, key: SiVar, _value: i32) -> Result<(), ModelError> {
+    fn set_integer(&mut self, key: SiVar, value: i32) -> Result<(), ModelError> {
+        if self.shape.set_switch(key, value)? {
+            return self.rebuild();
+        }
         Err(crate::components::units::not_settable(
             Self::variables(),
             key,
@@ -387,6 +432,7 @@ impl FmiModel for ValveSiFmu {
 
     fn initialize(&mut self, time: f64) -> Result<(), ModelError> {
         self.si.validate()?;
+        self.shape.validate(self.si.valve.discharge_coefficient)?;
         self.inner.initialize(time / self.scales.t_ref)
     }
 

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ReliefValve" guid="{eb08a652-9011-3b2e-46de-39fd8ba7d9eb}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="ReliefValve" guid="{6a79cc0b-fe15-8518-b912-83f438bf2768}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="ReliefValve" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="ReliefValve" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canHandleVariableCommunicationStepSize="true"/>
   <TypeDefinitions>
@@ -8,6 +8,12 @@
         <Item name="flight" value="0" description="off the seat (and off the stop)"/>
         <Item name="stick" value="1" description="resting on the seat"/>
         <Item name="at_stop" value="2" description="resting against the lift stop"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Switch" description="a feature of the valve, off or on">
+      <Enumeration>
+        <Item name="off" value="0" description="the feature is absent (its value parameters are kept but unused)"/>
+        <Item name="on" value="1" description="the feature is present, with its value parameters"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -68,7 +74,7 @@
     <ScalarVariable name="valve_flow" valueReference="15" description="valve flow lift*sqrt(pressure)" causality="output" variability="continuous" initial="calculated">
       <Real nominal="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="mode" valueReference="16" description="flight (off the seat) or stick (resting on the seat)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="mode" valueReference="16" description="flight (off the seat and the stop), stick (resting on the seat) or at_stop (resting against the lift stop)" causality="output" variability="discrete" initial="calculated">
       <Enumeration declaredType="Mode"/>
     </ScalarVariable>
     <ScalarVariable name="impact_count" valueReference="17" description="number of ordinary impacts so far" causality="output" variability="discrete" initial="calculated">
@@ -80,11 +86,50 @@
     <ScalarVariable name="release_count" valueReference="19" description="number of releases from the seat so far" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="impact_indicator" valueReference="20" description="event indicator of impacts: lift over the last outgoing speed, crosses zero at an impact (flight; 1 in stick)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="impact_indicator" valueReference="20" description="event indicator of impacts: the gap to the seat (or the stop, the nearer) over the last outgoing speed, crosses zero at an impact (flight; 1 in stick)" causality="local" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="release_indicator" valueReference="21" description="event indicator of the release: the free acceleration, rises through zero at release (stick; -1 in flight)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="release_indicator" valueReference="21" description="event indicator of the release: the free acceleration away from the seat (or the stop), rises through zero at release (stick; -1 in flight)" causality="local" variability="continuous" initial="calculated">
       <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="lift_stop" valueReference="30" description="whether the plug has a lift stop at y1_max (off: the thesis valve, no stop)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Switch" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y1_max" valueReference="31" description="lift stop y1_max (&gt; 0), used with lift_stop = on; also the scale of s = y1/y1_max in f and g" causality="parameter" variability="fixed" initial="exact">
+      <Real start="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="r_s" valueReference="32" description="coefficient of restitution r_s at the lift stop (0 &lt; r_s &lt; 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="a1" valueReference="33" description="a1 of the effective-area factor f = 1 + a1*s + a2*s^2 + a3*s^3 (needs lift_stop = on; f &gt; 0 on [0, y1_max])" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="a2" valueReference="34" description="a2 of the effective-area factor (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="a3" valueReference="35" description="a3 of the effective-area factor (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="area_capped" valueReference="36" description="whether the effective-area factor is capped at f_max (off: no cap)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Switch" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_max" valueReference="37" description="cap f_max of the effective-area factor (&gt;= 1), used with area_capped = on" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="c1" valueReference="38" description="c1 = b1/b0 of the discharge factor g = 1 + c1*s + c2*s^2 (needs lift_stop = on; g &gt; 0 on [0, y1_max])" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="c2" valueReference="39" description="c2 = b2/b0 of the discharge factor (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="stop_impact_count" valueReference="40" description="number of ordinary impacts at the lift stop so far (impact_count counts the seat&apos;s)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="stop_bypass_count" valueReference="41" description="number of chatter bypasses at the lift stop (entering at_stop) so far" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="stop_release_count" valueReference="42" description="number of releases from the lift stop so far" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -94,6 +139,9 @@
       <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
     </Outputs>
     <Derivatives>
       <Unknown index="13" dependencies="11"/>
@@ -109,6 +157,9 @@
       <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

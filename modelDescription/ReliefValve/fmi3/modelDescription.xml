@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ReliefValve" instantiationToken="{236c06f5-1a01-8a8c-f30d-e4c0922a700f}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ReliefValve" instantiationToken="{e982e975-4d62-27d4-c501-b9b0513c245d}" description="Hybrid pressure relief valve (impacting, chattering) with the Nordmark-Piiroinen chatter bypass" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="ReliefValve" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="ReliefValve" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" canHandleVariableCommunicationStepSize="true" hasEventMode="true" mightReturnEarlyFromDoStep="true"/>
   <TypeDefinitions>
@@ -7,6 +7,10 @@
       <Item name="flight" value="0" description="off the seat (and off the stop)"/>
       <Item name="stick" value="1" description="resting on the seat"/>
       <Item name="at_stop" value="2" description="resting against the lift stop"/>
+    </EnumerationType>
+    <EnumerationType name="Switch" description="a feature of the valve, off or on">
+      <Item name="off" value="0" description="the feature is absent (its value parameters are kept but unused)"/>
+      <Item name="on" value="1" description="the feature is present, with its value parameters"/>
     </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
@@ -34,12 +38,25 @@
     <Float64 name="der(velocity)" valueReference="13" description="plug acceleration" causality="local" variability="continuous" initial="calculated" derivative="10" nominal="1"/>
     <Float64 name="der(pressure)" valueReference="14" description="pressure rate" causality="local" variability="continuous" initial="calculated" derivative="11" nominal="1"/>
     <Float64 name="valve_flow" valueReference="15" description="valve flow lift*sqrt(pressure)" causality="output" variability="continuous" initial="calculated" nominal="0.01"/>
-    <Enumeration name="mode" valueReference="16" description="flight (off the seat) or stick (resting on the seat)" causality="output" variability="discrete" initial="calculated" declaredType="Mode"/>
+    <Enumeration name="mode" valueReference="16" description="flight (off the seat and the stop), stick (resting on the seat) or at_stop (resting against the lift stop)" causality="output" variability="discrete" initial="calculated" declaredType="Mode"/>
     <Int32 name="impact_count" valueReference="17" description="number of ordinary impacts so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="bypass_count" valueReference="18" description="number of chatter bypasses so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="release_count" valueReference="19" description="number of releases from the seat so far" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="impact_indicator" valueReference="20" description="event indicator of impacts: lift over the last outgoing speed, crosses zero at an impact (flight; 1 in stick)" causality="local" variability="continuous" initial="calculated"/>
-    <Float64 name="release_indicator" valueReference="21" description="event indicator of the release: the free acceleration, rises through zero at release (stick; -1 in flight)" causality="local" variability="continuous" initial="calculated"/>
+    <Float64 name="impact_indicator" valueReference="20" description="event indicator of impacts: the gap to the seat (or the stop, the nearer) over the last outgoing speed, crosses zero at an impact (flight; 1 in stick)" causality="local" variability="continuous" initial="calculated"/>
+    <Float64 name="release_indicator" valueReference="21" description="event indicator of the release: the free acceleration away from the seat (or the stop), rises through zero at release (stick; -1 in flight)" causality="local" variability="continuous" initial="calculated"/>
+    <Enumeration name="lift_stop" valueReference="30" description="whether the plug has a lift stop at y1_max (off: the thesis valve, no stop)" causality="parameter" variability="fixed" initial="exact" declaredType="Switch" start="0"/>
+    <Float64 name="y1_max" valueReference="31" description="lift stop y1_max (&gt; 0), used with lift_stop = on; also the scale of s = y1/y1_max in f and g" causality="parameter" variability="fixed" initial="exact" start="10"/>
+    <Float64 name="r_s" valueReference="32" description="coefficient of restitution r_s at the lift stop (0 &lt; r_s &lt; 1)" causality="parameter" variability="fixed" initial="exact" start="0.8"/>
+    <Float64 name="a1" valueReference="33" description="a1 of the effective-area factor f = 1 + a1*s + a2*s^2 + a3*s^3 (needs lift_stop = on; f &gt; 0 on [0, y1_max])" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="a2" valueReference="34" description="a2 of the effective-area factor (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="a3" valueReference="35" description="a3 of the effective-area factor (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Enumeration name="area_capped" valueReference="36" description="whether the effective-area factor is capped at f_max (off: no cap)" causality="parameter" variability="fixed" initial="exact" declaredType="Switch" start="0"/>
+    <Float64 name="f_max" valueReference="37" description="cap f_max of the effective-area factor (&gt;= 1), used with area_capped = on" causality="parameter" variability="fixed" initial="exact" start="2"/>
+    <Float64 name="c1" valueReference="38" description="c1 = b1/b0 of the discharge factor g = 1 + c1*s + c2*s^2 (needs lift_stop = on; g &gt; 0 on [0, y1_max])" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="c2" valueReference="39" description="c2 = b2/b0 of the discharge factor (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Int32 name="stop_impact_count" valueReference="40" description="number of ordinary impacts at the lift stop so far (impact_count counts the seat&apos;s)" causality="output" variability="discrete" initial="calculated"/>
+    <Int32 name="stop_bypass_count" valueReference="41" description="number of chatter bypasses at the lift stop (entering at_stop) so far" causality="output" variability="discrete" initial="calculated"/>
+    <Int32 name="stop_release_count" valueReference="42" description="number of releases from the lift stop so far" causality="output" variability="discrete" initial="calculated"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="15" dependencies="9 11"/>
@@ -47,6 +64,9 @@
     <Output valueReference="17"/>
     <Output valueReference="18"/>
     <Output valueReference="19"/>
+    <Output valueReference="40"/>
+    <Output valueReference="41"/>
+    <Output valueReference="42"/>
     <ContinuousStateDerivative valueReference="12" dependencies="10"/>
     <ContinuousStateDerivative valueReference="13" dependencies="9 10 11"/>
     <ContinuousStateDerivative valueReference="14" dependencies="8 9 11"/>
@@ -58,6 +78,9 @@
     <InitialUnknown valueReference="17"/>
     <InitialUnknown valueReference="18"/>
     <InitialUnknown valueReference="19"/>
+    <InitialUnknown valueReference="40"/>
+    <InitialUnknown valueReference="41"/>
+    <InitialUnknown valueReference="42"/>
     <EventIndicator valueReference="20"/>
     <EventIndicator valueReference="21"/>
   </ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ReliefValveSI" guid="{c81ee4a0-2446-3ce3-2f34-2243096bf68a}" description="Direct spring-loaded relief valve with its upstream volume, in SI units (pump flow in, pressure and valve flow out); the thesis model through the exact scaling x_ref = x0/10" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="ReliefValveSI" guid="{42d933c4-c108-bdcd-f3c6-c9033e38864b}" description="Direct spring-loaded relief valve with its upstream volume, in SI units (pump flow in, pressure and valve flow out); the thesis model through the exact scaling x_ref = x0/10" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="ReliefValveSI" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="ReliefValveSI" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
@@ -59,6 +59,12 @@
         <Item name="flight" value="0" description="off the seat (and off the stop)"/>
         <Item name="stick" value="1" description="resting on the seat"/>
         <Item name="at_stop" value="2" description="resting against the lift stop"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Switch" description="a feature of the valve, off or on">
+      <Enumeration>
+        <Item name="off" value="0" description="the feature is absent (its value parameters are kept but unused)"/>
+        <Item name="on" value="1" description="the feature is present, with its value parameters"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -140,6 +146,39 @@
     <ScalarVariable name="precompression" valueReference="28" description="spring precompression x0 = p_set*A/k" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
+    <ScalarVariable name="lift_stop" valueReference="80" description="whether the plug has a lift stop at max_lift (off: the thesis valve, no stop)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Switch" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="max_lift" valueReference="81" description="lift stop x_max (&gt; 0), used with lift_stop = on; also the scale of y = x/max_lift in f and Cd" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="stop_restitution" valueReference="82" description="coefficient of restitution r_s at the lift stop (0 &lt; r_s &lt; 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="area_coefficient_1" valueReference="83" description="a1 of the effective-area factor f = 1 + a1*y + a2*y^2 + a3*y^3 (needs lift_stop = on; f &gt; 0 on [0, max_lift])" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="area_coefficient_2" valueReference="84" description="a2 of the effective-area factor (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="area_coefficient_3" valueReference="85" description="a3 of the effective-area factor (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="area_capped" valueReference="86" description="whether the effective-area factor is capped at area_cap (off: no cap)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Switch" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="area_cap" valueReference="87" description="cap f_max of the effective-area factor (&gt;= 1), used with area_capped = on" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="discharge_coefficient_1" valueReference="88" description="b1 of the discharge coefficient Cd = b0 + b1*y + b2*y^2, b0 = discharge_coefficient (needs lift_stop = on; Cd &gt; 0 on [0, max_lift])" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="discharge_coefficient_2" valueReference="89" description="b2 of the discharge coefficient (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y1_max" valueReference="90" description="scaled lift stop max_lift/x_ref (the stop with lift_stop = on)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
     <ScalarVariable name="pump_flow" valueReference="30" description="pump flow Q into the volume (&gt;= 0; illustrative: 0.05 l/min, q = 0.01)" causality="input" variability="continuous">
       <Real unit="m3/s" displayUnit="l/min" start="8.333333333333333e-7"/>
     </ScalarVariable>
@@ -153,13 +192,13 @@
       <Real unit="Pa" displayUnit="bar" start="5e5" nominal="5e5"/>
     </ScalarVariable>
     <ScalarVariable name="der(lift)" valueReference="43" description="lift rate" causality="local" variability="continuous" initial="calculated">
-      <Real unit="m/s" derivative="25" nominal="0.0176"/>
+      <Real unit="m/s" derivative="36" nominal="0.0176"/>
     </ScalarVariable>
     <ScalarVariable name="der(velocity)" valueReference="44" description="plug acceleration" causality="local" variability="continuous" initial="calculated">
-      <Real unit="m/s2" derivative="26" nominal="78.5"/>
+      <Real unit="m/s2" derivative="37" nominal="78.5"/>
     </ScalarVariable>
     <ScalarVariable name="der(pressure)" valueReference="45" description="pressure rate" causality="local" variability="continuous" initial="calculated">
-      <Real unit="Pa/s" displayUnit="bar/s" derivative="27" nominal="2.2e7"/>
+      <Real unit="Pa/s" displayUnit="bar/s" derivative="38" nominal="2.2e7"/>
     </ScalarVariable>
     <ScalarVariable name="valve_flow" valueReference="50" description="valve flow Qv = Cq*x*sqrt(p)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s" displayUnit="l/min"/>
@@ -179,6 +218,15 @@
     <ScalarVariable name="release_count" valueReference="54" description="number of releases from the seat so far" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
+    <ScalarVariable name="stop_impact_count" valueReference="91" description="number of ordinary impacts at the lift stop so far (impact_count counts the seat&apos;s)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="stop_bypass_count" valueReference="92" description="number of chatter bypasses at the lift stop (entering at_stop) so far" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="stop_release_count" valueReference="93" description="number of releases from the lift stop so far" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
     <ScalarVariable name="impact_indicator" valueReference="60" description="event indicator of impacts (as the thesis FMU&apos;s): lift over the last outgoing speed" causality="local" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
@@ -188,20 +236,23 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="31" dependencies="25 27"/>
-      <Unknown index="32" dependencies="24"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
       <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="42" dependencies="36 38"/>
+      <Unknown index="43" dependencies="35"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="28" dependencies="26"/>
-      <Unknown index="29" dependencies="25 26 27"/>
-      <Unknown index="30" dependencies="24 25 27"/>
+      <Unknown index="39" dependencies="37"/>
+      <Unknown index="40" dependencies="36 37 38"/>
+      <Unknown index="41" dependencies="35 36 38"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="15"/>
@@ -213,15 +264,19 @@
       <Unknown index="21"/>
       <Unknown index="22"/>
       <Unknown index="23"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
       <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

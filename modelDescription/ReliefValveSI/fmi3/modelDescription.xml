@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ReliefValveSI" instantiationToken="{4988609d-c292-9860-2a83-abf3c59d1934}" description="Direct spring-loaded relief valve with its upstream volume, in SI units (pump flow in, pressure and valve flow out); the thesis model through the exact scaling x_ref = x0/10" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ReliefValveSI" instantiationToken="{8c4e6a19-776d-f0a8-58b6-73ff9e2750cd}" description="Direct spring-loaded relief valve with its upstream volume, in SI units (pump flow in, pressure and valve flow out); the thesis model through the exact scaling x_ref = x0/10" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="ReliefValveSI" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="ReliefValveSI" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" canHandleVariableCommunicationStepSize="true" hasEventMode="true" mightReturnEarlyFromDoStep="true"/>
   <UnitDefinitions>
@@ -59,6 +59,10 @@
       <Item name="stick" value="1" description="resting on the seat"/>
       <Item name="at_stop" value="2" description="resting against the lift stop"/>
     </EnumerationType>
+    <EnumerationType name="Switch" description="a feature of the valve, off or on">
+      <Item name="off" value="0" description="the feature is absent (its value parameters are kept but unused)"/>
+      <Item name="on" value="1" description="the feature is present, with its value parameters"/>
+    </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Impacts, bypasses, releases and the steps that contain them"/>
@@ -92,6 +96,17 @@
     <Float64 name="p_ref" valueReference="26" description="pressure scale k*x_ref/A" causality="calculatedParameter" variability="fixed" initial="calculated" unit="Pa" displayUnit="bar"/>
     <Float64 name="q_ref" valueReference="27" description="flow scale Cq*x_ref*sqrt(p_ref), Cq = Cd*pi*D*sqrt(2/rho)" causality="calculatedParameter" variability="fixed" initial="calculated" unit="m3/s" displayUnit="l/min"/>
     <Float64 name="precompression" valueReference="28" description="spring precompression x0 = p_set*A/k" causality="calculatedParameter" variability="fixed" initial="calculated" unit="m" displayUnit="mm"/>
+    <Enumeration name="lift_stop" valueReference="80" description="whether the plug has a lift stop at max_lift (off: the thesis valve, no stop)" causality="parameter" variability="fixed" initial="exact" declaredType="Switch" start="0"/>
+    <Float64 name="max_lift" valueReference="81" description="lift stop x_max (&gt; 0), used with lift_stop = on; also the scale of y = x/max_lift in f and Cd" causality="parameter" variability="fixed" initial="exact" unit="m" displayUnit="mm" start="0.01"/>
+    <Float64 name="stop_restitution" valueReference="82" description="coefficient of restitution r_s at the lift stop (0 &lt; r_s &lt; 1)" causality="parameter" variability="fixed" initial="exact" unit="1" start="0.8"/>
+    <Float64 name="area_coefficient_1" valueReference="83" description="a1 of the effective-area factor f = 1 + a1*y + a2*y^2 + a3*y^3 (needs lift_stop = on; f &gt; 0 on [0, max_lift])" causality="parameter" variability="fixed" initial="exact" unit="1" start="0"/>
+    <Float64 name="area_coefficient_2" valueReference="84" description="a2 of the effective-area factor (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact" unit="1" start="0"/>
+    <Float64 name="area_coefficient_3" valueReference="85" description="a3 of the effective-area factor (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact" unit="1" start="0"/>
+    <Enumeration name="area_capped" valueReference="86" description="whether the effective-area factor is capped at area_cap (off: no cap)" causality="parameter" variability="fixed" initial="exact" declaredType="Switch" start="0"/>
+    <Float64 name="area_cap" valueReference="87" description="cap f_max of the effective-area factor (&gt;= 1), used with area_capped = on" causality="parameter" variability="fixed" initial="exact" unit="1" start="2"/>
+    <Float64 name="discharge_coefficient_1" valueReference="88" description="b1 of the discharge coefficient Cd = b0 + b1*y + b2*y^2, b0 = discharge_coefficient (needs lift_stop = on; Cd &gt; 0 on [0, max_lift])" causality="parameter" variability="fixed" initial="exact" unit="1" start="0"/>
+    <Float64 name="discharge_coefficient_2" valueReference="89" description="b2 of the discharge coefficient (needs lift_stop = on)" causality="parameter" variability="fixed" initial="exact" unit="1" start="0"/>
+    <Float64 name="y1_max" valueReference="90" description="scaled lift stop max_lift/x_ref (the stop with lift_stop = on)" causality="calculatedParameter" variability="fixed" initial="calculated" unit="1"/>
     <Float64 name="pump_flow" valueReference="30" description="pump flow Q into the volume (&gt;= 0; illustrative: 0.05 l/min, q = 0.01)" causality="input" variability="continuous" unit="m3/s" displayUnit="l/min" start="8.333333333333333e-7"/>
     <Float64 name="lift" valueReference="40" description="plug lift x above the seat (&gt;= 0)" causality="output" variability="continuous" initial="exact" unit="m" displayUnit="mm" start="0" nominal="4e-6"/>
     <Float64 name="velocity" valueReference="41" description="plug velocity v" causality="output" variability="continuous" initial="exact" unit="m/s" displayUnit="mm/s" start="0" nominal="0.0176"/>
@@ -105,6 +120,9 @@
     <Int32 name="impact_count" valueReference="52" description="number of ordinary impacts so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="bypass_count" valueReference="53" description="number of chatter bypasses so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="release_count" valueReference="54" description="number of releases from the seat so far" causality="output" variability="discrete" initial="calculated"/>
+    <Int32 name="stop_impact_count" valueReference="91" description="number of ordinary impacts at the lift stop so far (impact_count counts the seat&apos;s)" causality="output" variability="discrete" initial="calculated"/>
+    <Int32 name="stop_bypass_count" valueReference="92" description="number of chatter bypasses at the lift stop (entering at_stop) so far" causality="output" variability="discrete" initial="calculated"/>
+    <Int32 name="stop_release_count" valueReference="93" description="number of releases from the lift stop so far" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="impact_indicator" valueReference="60" description="event indicator of impacts (as the thesis FMU&apos;s): lift over the last outgoing speed" causality="local" variability="continuous" initial="calculated" unit="1"/>
     <Float64 name="release_indicator" valueReference="61" description="event indicator of the release (as the thesis FMU&apos;s), scaled" causality="local" variability="continuous" initial="calculated" unit="1"/>
   </ModelVariables>
@@ -118,6 +136,9 @@
     <Output valueReference="52"/>
     <Output valueReference="53"/>
     <Output valueReference="54"/>
+    <Output valueReference="91"/>
+    <Output valueReference="92"/>
+    <Output valueReference="93"/>
     <ContinuousStateDerivative valueReference="43" dependencies="41"/>
     <ContinuousStateDerivative valueReference="44" dependencies="40 41 42"/>
     <ContinuousStateDerivative valueReference="45" dependencies="30 40 42"/>
@@ -130,6 +151,7 @@
     <InitialUnknown valueReference="26"/>
     <InitialUnknown valueReference="27"/>
     <InitialUnknown valueReference="28"/>
+    <InitialUnknown valueReference="90"/>
     <InitialUnknown valueReference="43"/>
     <InitialUnknown valueReference="44"/>
     <InitialUnknown valueReference="45"/>
@@ -139,6 +161,9 @@
     <InitialUnknown valueReference="52"/>
     <InitialUnknown valueReference="53"/>
     <InitialUnknown valueReference="54"/>
+    <InitialUnknown valueReference="91"/>
+    <InitialUnknown valueReference="92"/>
+    <InitialUnknown valueReference="93"/>
     <EventIndicator valueReference="60"/>
     <EventIndicator valueReference="61"/>
   </ModelStructure>

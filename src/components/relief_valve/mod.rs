@@ -8,12 +8,12 @@ pub mod variables;
 use serde::{Deserialize, Serialize};
 
 use self::variables::{DESCRIPTION, VARIABLES, Var, start};
-use crate::components::units::{event_message, saturating_i32};
+use crate::components::units::{SWITCH, StopCounts, event_message, item_of, saturating_i32};
 use crate::fmi::description::Description;
 use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::Variable;
 use crate::model::{
-    LIFT, PRESSURE, ReliefValve, State, VELOCITY, ValveParams, flight, jacobian, params,
+    LIFT, PRESSURE, ReliefValve, Side, State, VELOCITY, ValveParams, ValveShape, jacobian, params,
 };
 use crate::sim::{
     Counts, Event, EventKind, HybridModel, ImpactPolicy, Mode, SimOptions, Simulator, events,
@@ -33,11 +33,157 @@ pub fn sim_options(rtol: f64, atol: f64) -> SimOptions {
     }
 }
 
+/// A real valve's shape as the FMU holds it (hydraulics.md §6, dimensionless): the switches
+/// and the values behind them (a stop or cap switched off keeps its value, unused).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ShapeParams {
+    pub lift_stop: bool,
+    pub y1_max: f64,
+    pub r_s: f64,
+    pub a: [f64; 3],
+    pub area_capped: bool,
+    pub f_max: f64,
+    pub c: [f64; 2],
+}
+
+impl ShapeParams {
+    /// The start values of the table: the thesis valve.
+    fn start() -> Self {
+        Self {
+            lift_stop: start(Var::LiftStop) != 0.0,
+            y1_max: start(Var::Y1Max),
+            r_s: start(Var::StopRestitution),
+            a: [start(Var::A1), start(Var::A2), start(Var::A3)],
+            area_capped: start(Var::AreaCapped) != 0.0,
+            f_max: start(Var::FMax),
+            c: [start(Var::C1), start(Var::C2)],
+        }
+    }
+
+    /// The physics' shape: infinite stop and cap where switched off.
+    pub fn shape(&self) -> ValveShape {
+        ValveShape {
+            max_lift: if self.lift_stop {
+                self.y1_max
+            } else {
+                f64::INFINITY
+            },
+            stop_restitution: self.r_s,
+            area_coefficients: self.a,
+            area_cap: if self.area_capped {
+                self.f_max
+            } else {
+                f64::INFINITY
+            },
+            discharge_factors: self.c,
+        }
+    }
+
+    fn real(&self, key: Var) -> Option<f64> {
+        Some(match key {
+            Var::Y1Max => self.y1_max,
+            Var::StopRestitution => self.r_s,
+            Var::A1 => self.a[0],
+            Var::A2 => self.a[1],
+            Var::A3 => self.a[2],
+            Var::FMax => self.f_max,
+            Var::C1 => self.c[0],
+            Var::C2 => self.c[1],
+            _ => return None,
+        })
+    }
+
+    /// Sets a Real shape parameter, checking its own domain (f > 0 and g > 0 on the lift range
+    /// involve several: [`ShapeParams::validate`]); `Ok(false)` for other keys.
+    fn set_real(&mut self, key: Var, value: f64) -> Result<bool, ModelError> {
+        let refuse = |name: &str, domain: &str| {
+            Err(ModelError(format!(
+                "{name} = {value} is outside its domain: {domain}"
+            )))
+        };
+        let slot = match key {
+            Var::Y1Max if !(value.is_finite() && value > 0.0) => {
+                return refuse("y1_max", "y1_max > 0");
+            }
+            Var::StopRestitution if !(value > 0.0 && value < 1.0) => {
+                return refuse("r_s", "0 < r_s < 1");
+            }
+            Var::FMax if !(value.is_finite() && value >= 1.0) => {
+                return refuse("f_max", "f_max >= 1");
+            }
+            Var::Y1Max => &mut self.y1_max,
+            Var::StopRestitution => &mut self.r_s,
+            Var::A1 => &mut self.a[0],
+            Var::A2 => &mut self.a[1],
+            Var::A3 => &mut self.a[2],
+            Var::FMax => &mut self.f_max,
+            Var::C1 => &mut self.c[0],
+            Var::C2 => &mut self.c[1],
+            _ => return Ok(false),
+        };
+        *slot = value;
+        Ok(true)
+    }
+
+    fn switch(&self, key: Var) -> Option<i32> {
+        match key {
+            Var::LiftStop => Some(i32::from(self.lift_stop)),
+            Var::AreaCapped => Some(i32::from(self.area_capped)),
+            _ => None,
+        }
+    }
+
+    fn set_switch(&mut self, key: Var, value: i32) -> Result<bool, ModelError> {
+        let (slot, name) = match key {
+            Var::LiftStop => (&mut self.lift_stop, "lift_stop"),
+            Var::AreaCapped => (&mut self.area_capped, "area_capped"),
+            _ => return Ok(false),
+        };
+        *slot = item_of(&SWITCH, name, value)?.value == 1;
+        Ok(true)
+    }
+
+    /// The whole shape's domain (`ValveShape::validate`, under this FMU's names), and that the
+    /// polynomials are only given with a stop (they are in s = y1/y1_max).
+    pub fn validate(&self) -> Result<(), ModelError> {
+        if !self.lift_stop {
+            let given = [
+                ("a1", self.a[0]),
+                ("a2", self.a[1]),
+                ("a3", self.a[2]),
+                ("c1", self.c[0]),
+                ("c2", self.c[1]),
+            ];
+            if let Some((name, value)) = given.iter().find(|(_, v)| *v != 0.0) {
+                return Err(ModelError(format!(
+                    "{name} = {value} needs lift_stop = on: the polynomials are in s = y1/y1_max"
+                )));
+            }
+        }
+        self.shape().validate().map_err(|e| {
+            let name = match e.name {
+                "max_lift" => "y1_max",
+                "stop_restitution" => "r_s",
+                "area_coefficients" => "a1, a2, a3",
+                "area_cap" => "f_max",
+                "discharge_coefficients" => "c1, c2",
+                other => other,
+            };
+            ModelError(format!(
+                "{name} = {} is outside its domain: {}",
+                e.value, e.domain
+            ))
+        })
+    }
+}
+
 /// The valve FMU's data: parameters, the (ME) state, and the (CS) simulator.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ValveFmu {
     kind: Kind,
     params: ValveParams,
+    /// A real valve's shape (the thesis valve by default).
+    shape: ShapeParams,
     rtol: f64,
     atol: f64,
     /// The continuous state (ME: as last set by the importer; CS: as after the last step).
@@ -45,9 +191,13 @@ pub struct ValveFmu {
     /// The pressure start value was set explicitly (otherwise it follows delta: release state).
     pressure_set: bool,
     mode: Mode,
+    /// The surface the plug rests on in stick (or last touched).
+    contact: Side,
     /// The outgoing speed of the last impact (at most 1): the scale of the impact indicator.
     scale: f64,
     counts: Counts,
+    /// The events at the stop (`counts` holds both surfaces').
+    stop: StopCounts,
     sim: Option<Simulator<ReliefValve, 3>>,
     /// FMI 3.0 Co-Simulation in event mode, after an early return at events: what the outputs
     /// show until the importer handles the events in Event Mode (the values just before them,
@@ -60,7 +210,9 @@ pub struct ValveFmu {
 struct LeftLimit {
     y: State<3>,
     mode: Mode,
+    contact: Side,
     counts: Counts,
+    stop: StopCounts,
 }
 
 /// Records the state before the first event of a step.
@@ -87,37 +239,47 @@ fn describe(e: &Event<3>) -> String {
 }
 
 impl ValveFmu {
+    /// The valve; the thesis shape takes the thesis's code path (`shape: None`).
     fn valve(&self) -> ReliefValve {
+        let shape = self.shape.shape();
         ReliefValve {
             params: self.params,
-            shape: None,
+            shape: (!shape.is_thesis()).then_some(shape),
         }
     }
 
-    /// The state, mode and counts the variables show (the left limit while events wait for
-    /// Event Mode, otherwise the current ones).
-    fn visible(&self) -> (State<3>, Mode, Counts) {
+    /// The state, mode, contact side and counts the variables show (the left limit while
+    /// events wait for Event Mode, otherwise the current ones).
+    fn visible(&self) -> (State<3>, Mode, Side, Counts, StopCounts) {
         match &self.left_limit {
-            Some(l) => (l.y, l.mode, l.counts),
-            None => (self.y, self.mode, self.counts),
+            Some(l) => (l.y, l.mode, l.contact, l.counts, l.stop),
+            None => (self.y, self.mode, self.contact, self.counts, self.stop),
         }
     }
 
     fn field(&self) -> State<3> {
-        let (y, mode, _) = self.visible();
+        let (y, mode, contact, _, _) = self.visible();
         let valve = self.valve();
         match mode {
             Mode::Flight => valve.flight_field(&y),
-            Mode::Stick => valve.stick_field(&y),
+            Mode::Stick => events::stick_field(&valve, contact, &y),
         }
     }
 
+    /// z0 in flight: the gap to the nearer surface (the seat, or the stop) over the last
+    /// outgoing speed; z1 in stick: the release indicator of the surface the plug rests on.
     fn indicators(&self) -> [f64; NZ] {
-        let (y, mode, _) = self.visible();
+        let (y, mode, contact, _, _) = self.visible();
         let valve = self.valve();
         match mode {
-            Mode::Flight => [y[LIFT] / self.scale + f64::MIN_POSITIVE, -1.0],
-            Mode::Stick => [1.0, valve.release_indicator(&y)],
+            Mode::Flight => {
+                let gap = match valve.constraints().upper {
+                    Some(stop) => y[LIFT].min(stop.gap(&y)),
+                    None => y[LIFT],
+                };
+                [gap / self.scale + f64::MIN_POSITIVE, -1.0]
+            }
+            Mode::Stick => [1.0, events::release_indicator(&valve, contact, &y)],
         }
     }
 
@@ -142,10 +304,12 @@ impl ValveFmu {
     fn take(&mut self, transition: events::Transition<3>, taken: &mut Vec<Event<3>>) {
         let e = transition.event;
         *self.counts.of_kind(e.kind) += 1;
+        self.stop.record(e.kind, e.side);
         self.mode = transition.mode;
+        self.contact = e.side;
         self.y = e.after;
         if e.kind == EventKind::Impact {
-            let out = e.after[VELOCITY];
+            let out = e.after[VELOCITY].abs();
             self.scale = if out > 0.0 { out.min(1.0) } else { 1.0 };
         } else {
             self.scale = 1.0;
@@ -154,19 +318,21 @@ impl ValveFmu {
     }
 
     /// The counts before the events of `events` (all at one instant), from the counts after them.
-    fn counts_before(&self, events: &[Event<3>]) -> Counts {
-        let mut c = self.counts;
+    fn counts_before(&self, events: &[Event<3>]) -> (Counts, StopCounts) {
+        let (mut c, mut stop) = (self.counts, self.stop);
         for e in events {
             let n = c.of_kind(e.kind);
             *n = n.saturating_sub(1);
+            stop.unrecord(e.kind, e.side);
         }
-        c
+        (c, stop)
     }
 
     fn sync_from_sim(&mut self) {
         if let Some(sim) = &self.sim {
             self.y = *sim.state();
             self.mode = sim.mode();
+            self.contact = sim.contact();
             self.counts = sim.counts();
         }
     }
@@ -192,9 +358,14 @@ impl ValveFmu {
         let policy = ImpactPolicy::default();
         // At most: impact or bypass, then release (bounded: each transition changes the mode
         // or leaves the plug on the seat moving up).
+        let valve = self.valve();
+        let stop = valve.constraints().upper;
         for _ in 0..4 {
-            let valve = self.valve();
             let (lift, v) = (self.y[LIFT], self.y[VELOCITY]);
+            let past_stop = stop.is_some_and(|s| {
+                let gap = s.gap(&self.y);
+                gap < 0.0 || (gap == 0.0 && v > 0.0)
+            });
             match self.mode {
                 Mode::Flight if lift < 0.0 || (lift == 0.0 && v < 0.0) => {
                     // At or past the seat (an importer's integrator overshoots): resolve the
@@ -202,8 +373,13 @@ impl ValveFmu {
                     let t = events::resolve_impact(&valve, &policy, time, &self.y);
                     self.take(t, &mut taken);
                 }
-                Mode::Stick if valve.release_indicator(&self.y) >= 0.0 => {
-                    let t = events::resolve_release(&valve, time, &self.y);
+                Mode::Flight if past_stop => {
+                    // At or past the stop: the mirrored impact there.
+                    let t = events::resolve_impact_at(&valve, &policy, Side::Upper, time, &self.y);
+                    self.take(t, &mut taken);
+                }
+                Mode::Stick if events::release_indicator(&valve, self.contact, &self.y) >= 0.0 => {
+                    let t = events::resolve_release_at(&valve, self.contact, time, &self.y);
                     self.take(t, &mut taken);
                 }
                 _ => break,
@@ -227,15 +403,12 @@ impl ValveFmu {
     ) -> Result<(Vec<Event<3>>, Option<f64>), ModelError> {
         // Events not handled in Event Mode before the next step count as handled.
         self.left_limit = None;
-        let params = self.params;
+        let valve = self.valve();
         let Some(sim) = self.sim.as_mut() else {
             return Err(ModelError("the simulator is not initialized".into()));
         };
         // An input set between steps (equal values change nothing: see `set_model`).
-        sim.set_model(ReliefValve {
-            params,
-            shape: None,
-        });
+        sim.set_model(valve);
         let mut seen = StepEvents::default();
         let result = if stop_at_event {
             sim.advance_to_event(to, &mut seen)
@@ -243,10 +416,14 @@ impl ValveFmu {
             sim.advance_to(to, &mut seen).map(|()| None)
         };
         self.sync_from_sim();
+        for e in &seen.events {
+            self.stop.record(e.kind, e.side);
+        }
         let event_time = result?;
         if let (Some(_), Some(first)) = (event_time, seen.events.first()) {
             // The left limit: the state reached at the event time, before its transitions (all
             // of this instant: the step stopped right after them).
+            let (counts, stop) = self.counts_before(&seen.events);
             self.left_limit = Some(LeftLimit {
                 y: first.before,
                 mode: if first.kind == EventKind::Release {
@@ -254,7 +431,9 @@ impl ValveFmu {
                 } else {
                     Mode::Flight
                 },
-                counts: self.counts_before(&seen.events),
+                contact: first.side,
+                counts,
+                stop,
             });
         }
         Ok((seen.events, event_time))
@@ -287,13 +466,16 @@ impl FmiModel for ValveFmu {
         Self {
             kind,
             params,
+            shape: ShapeParams::start(),
             rtol: start(Var::Rtol),
             atol: start(Var::Atol),
             y: State::<3>::new(start(Var::Lift), start(Var::Velocity), start(Var::Pressure)),
             pressure_set: false,
             mode: Mode::Flight,
+            contact: Side::Lower,
             scale: 1.0,
             counts: Counts::default(),
+            stop: StopCounts::default(),
             sim: None,
             left_limit: None,
         }
@@ -301,7 +483,10 @@ impl FmiModel for ValveFmu {
 
     fn get_real(&self, key: Var) -> Result<f64, ModelError> {
         let p = &self.params;
-        let (y, _, _) = self.visible();
+        let (y, _, _, _, _) = self.visible();
+        if let Some(v) = self.shape.real(key) {
+            return Ok(v);
+        }
         Ok(match key {
             Var::Kappa => p.kappa,
             Var::Beta => p.beta,
@@ -317,10 +502,10 @@ impl FmiModel for ValveFmu {
             Var::DerLift => self.field()[LIFT],
             Var::DerVelocity => self.field()[VELOCITY],
             Var::DerPressure => self.field()[PRESSURE],
-            Var::ValveFlow => flight::valve_flow(&y),
+            Var::ValveFlow => self.valve().valve_flow(&y),
             Var::ImpactIndicator => self.indicators()[0],
             Var::ReleaseIndicator => self.indicators()[1],
-            Var::Time | Var::Mode | Var::ImpactCount | Var::BypassCount | Var::ReleaseCount => {
+            _ => {
                 return Err(ModelError(format!(
                     "{} is not a Real variable",
                     crate::components::units::name_of(Self::variables(), key)
@@ -330,12 +515,19 @@ impl FmiModel for ValveFmu {
     }
 
     fn get_integer(&self, key: Var) -> Result<i32, ModelError> {
-        let (_, mode, counts) = self.visible();
+        let (_, mode, contact, counts, stop) = self.visible();
+        if let Some(v) = self.shape.switch(key) {
+            return Ok(v);
+        }
+        let seat = stop.seat(counts);
         Ok(match key {
-            Var::Mode => crate::components::units::mode_value(mode, crate::model::Side::Lower),
-            Var::ImpactCount => saturating_i32(counts.impacts),
-            Var::BypassCount => saturating_i32(counts.bypasses),
-            Var::ReleaseCount => saturating_i32(counts.releases),
+            Var::Mode => crate::components::units::mode_value(mode, contact),
+            Var::ImpactCount => saturating_i32(seat.impacts),
+            Var::BypassCount => saturating_i32(seat.bypasses),
+            Var::ReleaseCount => saturating_i32(seat.releases),
+            Var::StopImpactCount => saturating_i32(stop.impacts),
+            Var::StopBypassCount => saturating_i32(stop.bypasses),
+            Var::StopReleaseCount => saturating_i32(stop.releases),
             _ => {
                 return Err(crate::components::units::not_integer(
                     Self::variables(),
@@ -385,6 +577,7 @@ impl FmiModel for ValveFmu {
                 self.pressure_set = true;
                 Ok(())
             }
+            _ if self.shape.set_real(key, value)? => Ok(()),
             _ => Err(crate::components::units::not_settable(
                 Self::variables(),
                 key,
@@ -392,7 +585,10 @@ impl FmiModel for ValveFmu {
         }
     }
 
-    fn set_integer(&mut self, key: Var, _value: i32) -> Result<(), ModelError> {
+    fn set_integer(&mut self, key: Var, value: i32) -> Result<(), ModelError> {
+        if self.shape.set_switch(key, value)? {
+            return Ok(());
+        }
         Err(crate::components::units::not_settable(
             Self::variables(),
             key,
@@ -401,11 +597,13 @@ impl FmiModel for ValveFmu {
 
     fn initialize(&mut self, time: f64) -> Result<(), ModelError> {
         self.params.validate()?;
+        self.shape.validate()?;
         let valve = self.valve();
         valve.check_state(&self.y)?;
-        self.mode = events::initial_mode(&valve, &self.y);
+        (self.mode, self.contact) = events::initial_contact(&valve, &self.y);
         self.scale = 1.0;
         self.counts = Counts::default();
+        self.stop = StopCounts::default();
         self.left_limit = None;
         if self.kind == Kind::CoSimulation {
             let sim = Simulator::new(valve, time, self.y, sim_options(self.rtol, self.atol))?;
@@ -464,7 +662,13 @@ impl FmiModel for ValveFmu {
         seed: &[f64],
         out: &mut [f64],
     ) -> Result<(), ModelError> {
-        let (y, mode, _) = self.visible();
+        let (y, mode, _, _, _) = self.visible();
+        if self.valve().shape.is_some() {
+            return Err(ModelError(
+                "directional derivatives are those of the thesis valve: a shaped valve (lift_stop, a_i, c_i) provides none"
+                    .into(),
+            ));
+        }
         let field = match mode {
             Mode::Flight => jacobian::flight_field_jacobian(&self.params, &y),
             Mode::Stick => jacobian::stick_field_jacobian(&self.params),

@@ -1,7 +1,7 @@
 //! The thesis valve FMU's variables (dimensionless, `model.md`): its one table and its
 //! description. Defaults come from the physics and the solver, where they are written once.
 
-use crate::components::units::MODE;
+use crate::components::units::{MODE, SWITCH, enumeration_parameter};
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::variables::{
     self, Variable, counter, derivative, enumeration, event_indicator, input, parameter, state,
@@ -35,6 +35,20 @@ pub enum Var {
     ReleaseCount,
     ImpactIndicator,
     ReleaseIndicator,
+    // A real valve (hydraulics.md §6), dimensionless.
+    LiftStop,
+    Y1Max,
+    StopRestitution,
+    A1,
+    A2,
+    A3,
+    AreaCapped,
+    FMax,
+    C1,
+    C2,
+    StopImpactCount,
+    StopBypassCount,
+    StopReleaseCount,
 }
 
 const P: ValveParams = ValveParams::DEFAULT;
@@ -153,7 +167,7 @@ pub const VARIABLES: &[Variable<Var>] = &[
         "mode",
         16,
         MODE.name,
-        "flight (off the seat) or stick (resting on the seat)",
+        "flight (off the seat and the stop), stick (resting on the seat) or at_stop (resting against the lift stop)",
     ),
     counter(
         Var::ImpactCount,
@@ -177,13 +191,106 @@ pub const VARIABLES: &[Variable<Var>] = &[
         Var::ImpactIndicator,
         "impact_indicator",
         20,
-        "event indicator of impacts: lift over the last outgoing speed, crosses zero at an impact (flight; 1 in stick)",
+        "event indicator of impacts: the gap to the seat (or the stop, the nearer) over the last outgoing speed, crosses zero at an impact (flight; 1 in stick)",
     ),
     event_indicator(
         Var::ReleaseIndicator,
         "release_indicator",
         21,
-        "event indicator of the release: the free acceleration, rises through zero at release (stick; -1 in flight)",
+        "event indicator of the release: the free acceleration away from the seat (or the stop), rises through zero at release (stick; -1 in flight)",
+    ),
+    // A real valve's shape (hydraulics.md §6), with s = y1/y1_max: the lift stop, the
+    // effective-area factor f = min(f_max, 1 + a1*s + a2*s^2 + a3*s^3) of the pressure force and
+    // the discharge factor g = 1 + c1*s + c2*s^2 of the flow. The defaults are the thesis valve.
+    enumeration_parameter(
+        Var::LiftStop,
+        "lift_stop",
+        30,
+        SWITCH.name,
+        0,
+        "whether the plug has a lift stop at y1_max (off: the thesis valve, no stop)",
+    ),
+    parameter(
+        Var::Y1Max,
+        "y1_max",
+        31,
+        10.0,
+        "lift stop y1_max (> 0), used with lift_stop = on; also the scale of s = y1/y1_max in f and g",
+    ),
+    parameter(
+        Var::StopRestitution,
+        "r_s",
+        32,
+        0.8,
+        "coefficient of restitution r_s at the lift stop (0 < r_s < 1)",
+    ),
+    parameter(
+        Var::A1,
+        "a1",
+        33,
+        0.0,
+        "a1 of the effective-area factor f = 1 + a1*s + a2*s^2 + a3*s^3 (needs lift_stop = on; f > 0 on [0, y1_max])",
+    ),
+    parameter(
+        Var::A2,
+        "a2",
+        34,
+        0.0,
+        "a2 of the effective-area factor (needs lift_stop = on)",
+    ),
+    parameter(
+        Var::A3,
+        "a3",
+        35,
+        0.0,
+        "a3 of the effective-area factor (needs lift_stop = on)",
+    ),
+    enumeration_parameter(
+        Var::AreaCapped,
+        "area_capped",
+        36,
+        SWITCH.name,
+        0,
+        "whether the effective-area factor is capped at f_max (off: no cap)",
+    ),
+    parameter(
+        Var::FMax,
+        "f_max",
+        37,
+        2.0,
+        "cap f_max of the effective-area factor (>= 1), used with area_capped = on",
+    ),
+    parameter(
+        Var::C1,
+        "c1",
+        38,
+        0.0,
+        "c1 = b1/b0 of the discharge factor g = 1 + c1*s + c2*s^2 (needs lift_stop = on; g > 0 on [0, y1_max])",
+    ),
+    parameter(
+        Var::C2,
+        "c2",
+        39,
+        0.0,
+        "c2 = b2/b0 of the discharge factor (needs lift_stop = on)",
+    ),
+    counter(
+        Var::StopImpactCount,
+        "stop_impact_count",
+        40,
+        "number of ordinary impacts at the lift stop so far (impact_count counts the seat's)",
+    ),
+    counter(
+        Var::StopBypassCount,
+        "stop_bypass_count",
+        41,
+        "number of chatter bypasses at the lift stop (entering at_stop) so far",
+    ),
+    counter(
+        Var::StopReleaseCount,
+        "stop_release_count",
+        42,
+        "number of releases from the lift stop so far",
     ),
 ];
 
@@ -201,7 +308,7 @@ pub const DESCRIPTION: Description = Description {
         step_size: 1e-3,
     },
     units: &[],
-    enumerations: &[MODE],
+    enumerations: &[MODE, SWITCH],
 };
 
 /// The row of a key.
