@@ -137,7 +137,8 @@ def test_the_mode_is_the_enumeration_mode_in_every_fmu(path):
     md = read_model_description(str(path))
     mode = next(v for v in md.modelVariables if v.name == "mode")
     assert mode.type == "Enumeration" and mode.declaredType.name == "Mode"
-    assert [(i.name, int(i.value)) for i in mode.declaredType.items] == [("flight", 0), ("stick", 1)]
+    assert [(i.name, int(i.value)) for i in mode.declaredType.items] == [("flight", 0), ("stick", 1),
+                                                                          ("at_stop", 2)]
 
 
 @pytest.mark.parametrize("path", [SI, FMUS / "ReliefValveTLM.fmu"], ids=lambda p: p.name)
@@ -159,3 +160,114 @@ def test_bad_parameters_are_refused_with_fmi2_error_naming_parameter_and_unit(pa
     r = simulate_fmu(str(path), fmi_type="CoSimulation", stop_time=1e-3, start_values={name: 1.1 * P_SET}
                      if name == "set_pressure" else {})
     assert r["time"][-1] == pytest.approx(1e-3)
+
+
+# A real valve (hydraulics.md §6): the reservoir + valve case, m = 0.2 kg, D = 50 mm, p_set = 3 bar,
+# x_max = 10 mm, k = A*0.1*p_set/x_max, c = 9.73 N.s/m, Cd = 0.7, r = r_s = 0.8, water
+# (E = rho*1400^2), V = 10 m3; Q_nom = Cd*pi*D*x_max*sqrt(2*1.1*p_set/rho), about 28.2 l/s.
+AREA6 = math.pi * 0.05 ** 2 / 4
+STOP_CASE = {"mass": 0.2, "stiffness": AREA6 * 0.1 * 3e5 / 0.01, "damping": 9.73, "set_pressure": 3e5,
+             "seat_diameter": 0.05, "discharge_coefficient": 0.7, "density": 1000.0, "restitution": 0.8,
+             "bulk_modulus": 1000.0 * 1400.0 ** 2, "volume": 10.0, "max_lift": 0.01, "stop_restitution": 0.8}
+Q_NOM = 0.7 * math.pi * 0.05 * 0.01 * math.sqrt(2 * 1.1 * 3e5 / 1000.0)
+STOP_EVENT = re.compile(r"^(stop )?(impact|bypass|settle|release) at t = (\S+):")
+SHAPE_UNITS = {"max_lift": "m", "stop_restitution": "1", "area_coefficient_1": "1", "area_coefficient_2": "1",
+               "area_coefficient_3": "1", "area_cap": "1", "discharge_coefficient_1": "1",
+               "discharge_coefficient_2": "1", "y1_max": "1"}
+
+
+def run_stop(path, start, **kw):
+    messages = []
+
+    def logger(*args):
+        messages.append((args[-3], args[-1].decode()))
+
+    r = simulate_fmu(str(path), output=["lift", "pressure", "mode", "stop_impact_count", "impact_count"],
+                     debug_logging=True, logger=logger, start_values={"lift_stop": 1, **start}, **kw)
+    assert not [m for s, m in messages if s >= 3], "no call failed"
+    events = [("stop " if h.group(1) else "") + h.group(2) for h in (STOP_EVENT.match(m) for _, m in messages) if h]
+    times = [float(h.group(3)) for h in (STOP_EVENT.match(m) for _, m in messages) if h]
+    return r, list(zip(events, times))
+
+
+def native_stop_events(tmp_path, pump_flow, t_end):
+    """The native simulator's events (valve simulate --params), kind and surface as the log shows them."""
+    import subprocess
+    text = "".join(f"{k} = {v!r}\n" for k, v in STOP_CASE.items()) + f"pump_flow = {pump_flow!r}\n"
+    params = tmp_path / "stop.toml"
+    params.write_text(text)
+    events = tmp_path / "events.csv"
+    subprocess.run([str(TARGET / "release" / "valve"), "simulate", "--params", str(params), "--t-end", str(t_end),
+                    "--events", str(events)], check=True, capture_output=True)
+    out = []
+    for line in events.read_text().splitlines()[1:]:
+        cols = line.split(",")
+        out.append((("stop " if cols[-1] == "stop" else "") + cols[1], float(cols[0])))
+    return out
+
+
+@pytest.mark.parametrize("fmi_type,tol", [("CoSimulation", 1e-12), ("ModelExchange", 1e-6)])
+@pytest.mark.parametrize("suffix", ["", "-fmi3"])
+def test_si_with_a_stop_chatters_against_it_at_the_native_event_times(tmp_path, fmi_type, tol, suffix):
+    """At 90 % of Q_nom the plug chatters against the stop (tests/stop_case.rs). Co-Simulation runs the
+    native simulator inside on the same scaled valve as the CLI (measured: identical event times;
+    1e-12 relative allowed for the SI conversion); Model Exchange is CVode's (rtol 1e-12) with its
+    own event location (measured: 1.3e-7 relative at worst over 56 events; 1e-6 allowed)."""
+    t_end = 0.3
+    q = 0.9 * Q_NOM
+    native = native_stop_events(tmp_path, q, t_end)
+    r, events = run_stop(FMUS / f"ReliefValveSI{suffix}.fmu", {**STOP_CASE, "pump_flow": q}, fmi_type=fmi_type,
+                         stop_time=t_end, output_interval=1e-4, relative_tolerance=1e-12)
+    at_stop = [e for e in native if e[0] == "stop impact"]
+    assert len(at_stop) > 5, native
+    n = min(len(native), len(events))
+    assert n >= 0.9 * len(native), (len(native), len(events))
+    assert [k for k, _ in events[:n]] == [k for k, _ in native[:n]]
+    worst = max(abs(a - b) / b for (_, a), (_, b) in zip(events[:n], native[:n]))
+    print(f"{fmi_type}: {n} events ({len(at_stop)} stop impacts), worst relative time {worst:.2e}")
+    assert worst < tol
+    assert np.max(r["lift"]) <= 0.01 * (1 + 1e-9), "never past the stop"
+    assert r["stop_impact_count"][-1] > 5
+
+
+@pytest.mark.parametrize("fmi_type", ["CoSimulation", "ModelExchange"])
+def test_at_rated_flow_the_si_fmu_rests_at_stop(fmi_type):
+    """At 100 % of Q_nom the open equilibrium is on the stop (p = 1.1*p_set balances k*(x_max + x0)):
+    started against it with 1 % more pressure the plug stays, mode at_stop, the pressure -> 3.3 bar."""
+    start = {**STOP_CASE, "pump_flow": Q_NOM, "lift": 0.01, "pressure": 1.01 * 3.3e5}
+    r, events = run_stop(SI, start, fmi_type=fmi_type, stop_time=1.0, output_interval=1e-2, relative_tolerance=1e-10)
+    assert set(r["mode"]) == {2}, "at_stop throughout"
+    assert np.all(r["lift"] == 0.01)
+    assert abs(r["pressure"][-1] / 3.3e5 - 1) < 1e-5
+    assert events == []
+
+
+@pytest.mark.parametrize("name,value,needle", [("max_lift", -1e-3, "max_lift = -0.001 m"),
+                                               ("stop_restitution", 1.0, "stop_restitution"),
+                                               ("area_cap", 0.5, "area_cap"),
+                                               ("area_coefficient_1", -3.0, "area_coefficients")])
+def test_bad_shape_values_are_refused_with_fmi2_error_naming_them(name, value, needle):
+    messages = []
+
+    def logger(env, instance, status, category, message):
+        messages.append((status, message.decode()))
+
+    with pytest.raises(FMICallException) as refused:
+        simulate_fmu(str(SI), fmi_type="CoSimulation", logger=logger,
+                     start_values={"lift_stop": 1, "max_lift": 0.01, name: value})
+    assert refused.value.status == 3, "fmi2Error"
+    errors = [m for s, m in messages if s == 3]
+    assert errors and needle in errors[-1], errors
+
+
+@pytest.mark.parametrize("path", SI_FMUS, ids=lambda p: p.name)
+def test_the_shape_parameters_have_their_units_and_the_switches_are_enumerations(path):
+    md = read_model_description(str(path))
+    by_name = {v.name: v for v in md.modelVariables}
+    for name, unit in SHAPE_UNITS.items():
+        assert by_name[name].unit == unit, name
+    for name in ("lift_stop", "area_capped"):
+        v = by_name[name]
+        assert v.type == "Enumeration" and v.declaredType.name == "Switch" and v.causality == "parameter"
+        assert int(v.start) == 0, "the default: the thesis valve"
+    assert by_name["y1_max"].causality == "calculatedParameter"
