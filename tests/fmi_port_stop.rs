@@ -202,3 +202,74 @@ fn bad_shape_values_are_refused_with_the_parameter_and_unit_and_lose_nothing() {
     let err = fmu.initialize(0.0).unwrap_err().0;
     assert!(err.contains("discharge_coefficients"), "{err}");
 }
+
+/// The TLM valve of a shaped valve solves its port equation with the opening-dependent
+/// discharge: p = c − Zc·Qv, Qv = Cd(x)·π·D·√(2/ρ)·x·√p, Cd(x) = b0 + b1·y + b2·y², y = x/x_max
+/// (hydraulics.md §3.3 and §6), checked here as a residual from the FMU's outputs.
+#[test]
+fn the_tlm_valve_uses_the_discharge_polynomial_in_its_port_equation() {
+    let valve = case();
+    let mut fmu = PortFmu::<Tlm>::new(Kind::CoSimulation);
+    set_shape(&mut fmu, &valve);
+    let (b1, b2) = (0.1, -0.2);
+    fmu.set_real(SiVar::DischargeCoefficient1, b1).unwrap();
+    fmu.set_real(SiVar::DischargeCoefficient2, b2).unwrap();
+    let (c, zc, x) = (4e5, 5e7, 0.006);
+    fmu.set_real(SiVar::Wave, c).unwrap();
+    fmu.set_real(SiVar::Impedance, zc).unwrap();
+    fmu.set_real(SiVar::Lift, x).unwrap();
+    let (p, q) = (
+        fmu.get_real(SiVar::Pressure).unwrap(),
+        fmu.get_real(SiVar::ValveFlow).unwrap(),
+    );
+    let y = x / 0.01;
+    let cd = 0.7 + b1 * y + b2 * y * y;
+    let by_hand = cd * PI * 0.05 * (2.0f64 / 1000.0).sqrt() * x * p.sqrt();
+    assert!((q / by_hand - 1.0).abs() < 1e-12, "{q} vs {by_hand}");
+    assert!(
+        ((p + zc * q) / c - 1.0).abs() < 1e-12,
+        "p {p}, c − Zc·Qv {}",
+        c - zc * q
+    );
+    // The constant-Cd flow at the same p would differ by the factor Cd(x)/b0 (here 0.98).
+    assert!((cd / 0.7 - 1.0).abs() > 0.01);
+}
+
+/// An FMU state taken while the plug rests against the stop restores to the same run: the
+/// serialized blob (format 4) carries the shape, the contact side and the stop counters.
+#[test]
+fn a_serialized_state_at_the_stop_restores_the_run() {
+    use relief_valve::fmi::fmu_state::{decode, encode};
+    let valve = case();
+    let mut fmu = PortFmu::<PressureDriven>::new(Kind::CoSimulation);
+    set_shape(&mut fmu, &valve);
+    fmu.initialize(0.0).unwrap();
+    let mut t = 0.0;
+    run(&mut fmu, &mut t, 3.5e5, 0.5);
+    assert_eq!(int(&fmu, SiVar::Mode), 2);
+    let blob = encode("id", &fmu).unwrap();
+    let mut restored: PortFmu<PressureDriven> = decode("id", &blob).unwrap();
+    let (mut t1, mut t2) = (t, t);
+    for fmu in [&mut fmu, &mut restored] {
+        assert_eq!(int(fmu, SiVar::Mode), 2);
+        assert_eq!(int(fmu, SiVar::LiftStop), 1);
+    }
+    run(&mut fmu, &mut t1, 3.0e5, 0.2);
+    run(&mut restored, &mut t2, 3.0e5, 0.2);
+    for key in [SiVar::Lift, SiVar::Velocity, SiVar::VentedVolume] {
+        assert_eq!(
+            fmu.get_real(key).unwrap().to_bits(),
+            restored.get_real(key).unwrap().to_bits(),
+            "{key:?}"
+        );
+    }
+    for key in [
+        SiVar::Mode,
+        SiVar::StopImpactCount,
+        SiVar::StopReleaseCount,
+        SiVar::ImpactCount,
+    ] {
+        assert_eq!(int(&fmu, key), int(&restored, key), "{key:?}");
+    }
+    assert_eq!(int(&restored, SiVar::StopReleaseCount), 1);
+}

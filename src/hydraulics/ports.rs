@@ -140,7 +140,7 @@ impl PortValve {
 
     /// The pressure `y3` at the inlet (dimensionless; times p_ref in SI).
     pub fn pressure(&self, y: &State<2>) -> f64 {
-        self.inlet.pressure(y[LIFT])
+        self.inlet.pressure(self.opening(y[LIFT]))
     }
 
     fn accel(&self, y: &State<2>) -> f64 {
