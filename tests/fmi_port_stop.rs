@@ -273,3 +273,41 @@ fn a_serialized_state_at_the_stop_restores_the_run() {
     }
     assert_eq!(int(&restored, SiVar::StopReleaseCount), 1);
 }
+
+/// FMI 3.0 early return at the stop: a step with `stop_at_event` ends at the first event
+/// instant, the outputs show the left limit (flight, counters before it) until the event
+/// update, then the event's side: a stop impact adds to `stop_impact_count`, not the seat's.
+#[test]
+fn an_early_return_at_a_stop_impact_shows_the_left_limit_then_the_stop_event() {
+    let valve = case();
+    let mut fmu = PortFmu::<PressureDriven>::new(Kind::CoSimulation);
+    set_shape(&mut fmu, &valve);
+    fmu.set_real(SiVar::InletPressure, 3.5e5).unwrap();
+    fmu.initialize(0.0).unwrap();
+    let mut t = 0.0;
+    let mut stop_events = 0;
+    for _ in 0..200 {
+        let out = fmu.do_step(t, 1.0, true).unwrap();
+        let Some(te) = out.event_time else {
+            break;
+        };
+        let before = int(&fmu, SiVar::StopImpactCount);
+        if out.events.iter().any(|e| e.starts_with("stop impact")) {
+            assert_eq!(int(&fmu, SiVar::Mode), 0, "left limit: flight");
+            assert_eq!(fmu.get_real(SiVar::Lift).unwrap(), 0.01, "at the stop");
+            fmu.event_update(te).unwrap();
+            assert_eq!(int(&fmu, SiVar::StopImpactCount), before + 1);
+            assert_eq!(int(&fmu, SiVar::ImpactCount), 0);
+            stop_events += 1;
+        } else if out.events.iter().any(|e| e.starts_with("stop bypass")) {
+            fmu.event_update(te).unwrap();
+            assert_eq!(int(&fmu, SiVar::Mode), 2, "at_stop after the bypass");
+            break;
+        } else {
+            fmu.event_update(te).unwrap();
+        }
+        t = te;
+    }
+    assert!(stop_events >= 3, "{stop_events} stop impacts");
+    assert_eq!(int(&fmu, SiVar::Mode), 2);
+}
