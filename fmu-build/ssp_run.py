@@ -2,6 +2,7 @@
 
     python fmu-build/ssp_run.py SYSTEM.ssp --engine libcosim|fmpy --out result.csv
         [--step H] [--stop T] [--set component.variable=value ...] [--max-steps N]
+        [--clock exact|nanoseconds]
 
 Both engines run the same fixed-step (Jacobi) exchange: every FMU steps from t to t + H with its
 inputs held, then every connected output is copied to its inputs. Initialisation propagates the
@@ -12,7 +13,10 @@ initialises inside its first step), the last at the stop time. The columns are `
 point: Real connectors as Reals, Integer and Enumeration connectors (a valve's counters and
 mode) as integers.
 
-- `libcosim`: the Open Simulation Platform's engine (libcosimpy), through its own SSP loader;
+- `libcosim`: the Open Simulation Platform's engine (libcosimpy), through its own SSP loader, on
+  a copy of the system whose FMUs declare their Enumeration variables as Integers (libcosim
+  0.0.6 ignores FMI 2.0 Enumerations; FMI 2.0 accesses both through fmi2Get/SetInteger, so the
+  FMUs see the same calls: see `libcosim_system`);
 - `fmpy`: a plain master loop over fmpy's FMI 2.0 Co-Simulation wrapper.
 
 Parameter bindings: each component's first parameter set is applied, as libcosim does (the
@@ -36,6 +40,7 @@ wrong and is fixed in its 3.0 release (3.0a4). It is harmless and the runner hid
 import argparse
 import csv
 import math
+import re
 import pathlib
 import sys
 import tempfile
@@ -315,7 +320,21 @@ class Log:
         return said[-1] if said else str(exception)
 
 
-def run_fmpy(ssp, components, connections, start, stop, n, step, values, workdir, write):
+def communication_point(start, step, k, clock):
+    """The k-th communication point and the step from it, as the fmpy master passes them to
+    fmi2DoStep: `start + k·step` (clock "exact"), or as libcosim computes them from its clock in
+    whole nanoseconds (clock "nanoseconds": t = (s + k·n)/1e9 with s the start and n the step
+    in ns, and the step the difference of two such times), so that the fmpy master can reproduce libcosim's
+    rounding of time bit for bit."""
+    if clock == "exact":
+        return start + k * step, step
+    ns, origin = round(step * 1e9), round(start * 1e9)
+    t0, t1 = (origin + k * ns) / 1e9, (origin + (k + 1) * ns) / 1e9
+    return t0, t1 - t0
+
+
+def run_fmpy(ssp, components, connections, start, stop, n, step, values, workdir, write, descriptions,
+             clock="exact"):
     """The fmpy master: `values` = (bindings, --set values), both applied before initialisation."""
     from fmpy import extract, read_model_description
     from fmpy.fmi1 import FMICallException
@@ -370,9 +389,9 @@ def run_fmpy(ssp, components, connections, start, stop, n, step, values, workdir
         call(name, "fmi2ExitInitializationMode", s.exitInitializationMode)
     transfer()
     for k in range(n):
-        t = start + k * step
+        t, h = communication_point(start, step, k, clock)
         for name, s in slaves.items():
-            call(name, f"fmi2DoStep at t = {t!r} s", s.doStep, currentCommunicationPoint=t, communicationStepSize=step)
+            call(name, f"fmi2DoStep at t = {t!r} s", s.doStep, currentCommunicationPoint=t, communicationStepSize=h)
         # Sampled as libcosim's observer does: the outputs of the step, before the exchange.
         write([start + (k + 1) * step if k + 1 < n else stop] + [get(c, key) for c, key, _ in cols])
         transfer()
@@ -381,19 +400,72 @@ def run_fmpy(ssp, components, connections, start, stop, n, step, values, workdir
         s.freeInstance()
 
 
-def run_libcosim(ssp, components, connections, start, stop, n, step, values, workdir, write):
+def integer_enumerations(fmu_bytes):
+    """An FMU whose modelDescription.xml declares its FMI 2.0 Enumeration variables as Integers
+    (the same archive otherwise: binary, guid and value references unchanged)."""
+    import io
+    out = io.BytesIO()
+    with zipfile.ZipFile(io.BytesIO(fmu_bytes)) as zin, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as zout:
+        for item in zin.infolist():
+            data = zin.read(item)
+            if item.filename == "modelDescription.xml":
+                # A variable's element; the type definitions (no declaredType) stay as they are.
+                data = re.sub(rb'<Enumeration declaredType="[^"]*"', b"<Integer", data)
+            zout.writestr(item, data)
+    return out.getvalue()
+
+
+def libcosim_system(ssp, descriptions, workdir):
+    """The system as libcosim 0.0.6 can run it. Its FMI 2.0 importer ignores Enumeration
+    variables ("FMI 2.0 Enumeration variable type not supported, variable ... will be ignored")
+    and its SSP loader aborts on ssv:Enumeration bindings and ssc:Enumeration connectors. FMI 2.0
+    reads and sets an Enumeration through fmi2GetInteger/fmi2SetInteger, so a copy in which the
+    FMUs declare those variables Integer, the bindings give the item's value as ssv:Integer and
+    the connectors are ssc:Integer makes the very same calls into the same binaries as the fmpy
+    master does. The copy lives in the run's temporary directory."""
+    for prefix, uri in NS.items():
+        ET.register_namespace(prefix, uri)
+    with zipfile.ZipFile(ssp) as z:
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+
+    def tag(prefix, name):
+        return f"{{{NS[prefix]}}}{name}"
+
+    for c in root.iterfind(".//ssd:Component", NS):
+        name = c.get("name")
+        for p in c.iterfind(".//ssv:Parameter", NS):
+            node = p.find("ssv:Enumeration", NS)
+            if node is not None:
+                v = descriptions.variable(name, p.get("name"), f"{name}.{p.get('name')}")
+                items = {i.name: int(i.value) for i in v.declaredType.items}
+                node.tag, value = tag("ssv", "Integer"), node.get("value")
+                node.set("value", str(items[value] if value in items else int(value)))
+        for k in c.iterfind("ssd:Connectors/ssd:Connector", NS):
+            for t in k.findall("ssc:Enumeration", NS):
+                t.tag = tag("ssc", "Integer")
+                t.attrib.pop("name", None)
+    for parent in list(root.iter()):
+        for child in parent.findall("ssd:Enumerations", NS):
+            parent.remove(child)
+    copy = pathlib.Path(workdir) / "libcosim.ssp"
+    with zipfile.ZipFile(ssp) as zin, zipfile.ZipFile(copy, "w") as zout:
+        for item in zin.infolist():
+            data = zin.read(item)
+            if item.filename == "SystemStructure.ssd":
+                data = ET.tostring(root, encoding="UTF-8", xml_declaration=True)
+            elif item.filename.endswith(".fmu"):
+                data = integer_enumerations(data)
+            zout.writestr(item, data)
+    return copy
+
+
+def run_libcosim(ssp, components, connections, start, stop, n, step, values, workdir, write, descriptions):
     from libcosimpy._internal import get_last_error_message
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
 
-    for name, c in components.items():
-        for set_name, sv in c["sets"]:
-            for var, (ty, _) in sv.items():
-                if ty == "Enumeration":
-                    raise SystemError_(f"{name}.{var}: libcosim 0.0.6's SSP loader aborts on an ssv:Enumeration "
-                                       f"binding; run it with --engine fmpy, or drop the binding and give "
-                                       f"--set {name}.{var}=ITEM")
+    ssp = libcosim_system(ssp, descriptions, workdir)
     log_output_level(CosimLogLevel.ERROR)
     nanoseconds = round(step * 1e9)
     if abs(nanoseconds - step * 1e9) > 1e-6 * step * 1e9:
@@ -413,8 +485,8 @@ def run_libcosim(ssp, components, connections, start, stop, n, step, values, wor
     for name, given in values[1].items():
         for var, (ty, value) in given.items():
             if var not in refs[name]:
-                raise SystemError_(f"--set {name}.{var}: libcosim 0.0.6 does not expose the FMU's Enumeration "
-                                   f"variables; run it with --engine fmpy")
+                raise SystemError_(f"--set {name}.{var}: libcosim does not expose this variable of the FMU; "
+                                   f"run it with --engine fmpy")
             setter = execution.integer_initial_value if ty == "integer" else execution.real_initial_value
             if not setter(index[name], refs[name][var], value):
                 raise SystemError_(f"{name}.{var} = {value}: {get_last_error_message()}")
@@ -482,6 +554,9 @@ def main() -> int:
     parser.add_argument("--step", type=float, help="communication step (default: the system file's)")
     parser.add_argument("--stop", type=float, help="stop time (default: the system file's)")
     parser.add_argument("--set", action="append", default=[], metavar="COMPONENT.VARIABLE=VALUE")
+    parser.add_argument("--clock", choices=["exact", "nanoseconds"], default="exact",
+                        help="the fmpy master's communication points: start + k*step (exact), or libcosim's "
+                             "whole nanoseconds (to reproduce its rounding of time)")
     parser.add_argument("--max-steps", type=int, default=MAX_STEPS,
                         help=f"refuse a run of more communication steps (default {MAX_STEPS})")
     args = parser.parse_args()
@@ -506,7 +581,13 @@ def main() -> int:
         descriptions = Descriptions(args.ssp, components, workdir.name)
         descriptions.check(components, connections)
         values = descriptions.values(components, overrides)
-        run = run_libcosim if args.engine == "libcosim" else run_fmpy
+        if args.engine == "libcosim":
+            if args.clock != "exact":
+                raise SystemError_("--clock applies to the fmpy master only (libcosim keeps its own clock)")
+            run = run_libcosim
+        else:
+            def run(*a):
+                return run_fmpy(*a, clock=args.clock)
         cols = columns(components)
         with open(tmp, "w", newline="") as f:
             w = csv.writer(f)
@@ -516,7 +597,7 @@ def main() -> int:
                 w.writerow([repr(float(row[0]))] + [int(v) if ty == "integer" else repr(float(v))
                                                     for v, (_, _, ty) in zip(row[1:], cols)])
             try:
-                run(args.ssp, components, connections, start, stop, n, step, values, workdir.name, write)
+                run(args.ssp, components, connections, start, stop, n, step, values, workdir.name, write, descriptions)
             except SystemError_:
                 raise
             except Exception as e:  # an engine's refusal as it reports it

@@ -4,6 +4,7 @@
 //! `stored_volume`), over runs that open, flutter and impact.
 
 use relief_valve::components::circuit_ends::quarter_wave;
+use relief_valve::components::relief_valve_port::{PortFmu, Tlm};
 use relief_valve::components::si_variables::SiVar;
 use relief_valve::fmi::model_interface::FmiModel;
 
@@ -15,34 +16,36 @@ fn the_tank_delivers_what_the_valve_vents_plus_the_line_stores() {
     // line at 2·L_c, flutters onto the seat.
     for (length, steps_per_delay) in [(1.5, 16.0), (3.75, 16.0), (3.75, 2.0), (2.25, 8.0)] {
         let (mut c, _) = quarter_wave(length, TANK, steps_per_delay, None).unwrap();
-        let stored0 = c.line.stored_volume();
-        // (time, delivered by the tank, vented by the valve) at every communication point.
-        let mut history = vec![(0.0, 0.0, 0.0)];
+        let probes = [
+            ("tank", "delivered"),
+            ("valve", "vented_volume"),
+            ("line", "stored_volume"),
+        ]
+        .map(|(part, var)| c.probe(part, var).unwrap());
+        // (delivered by the tank, vented by the valve, stored in the line) at every
+        // communication point.
+        let mut history = Vec::new();
         c.run_until(0.1, |c| {
-            let vented = c.downstream.fmu.get_real(SiVar::VentedVolume).unwrap();
-            history.push((c.time(), c.upstream.delivered(), vented));
+            history.push(probes.map(|p| c.read(p).unwrap()));
+            Ok(())
         })
         .unwrap();
-        // The line's storage is as of the last step whose means it has received.
-        let received = c.line.received_until();
-        let &(t, delivered, vented) = history
-            .iter()
-            .min_by(|a, b| (a.0 - received).abs().total_cmp(&(b.0 - received).abs()))
-            .unwrap();
-        assert!((t - received).abs() < 1e-9 * received);
-        let stored = c.line.stored_volume() - stored0;
-        let error = delivered - vented - stored;
+        // The line's storage is as of the last step whose means it has received: one step
+        // behind the ends' ledgers.
+        let stored0 = history[0][2];
+        let mut worst: f64 = 0.0;
+        for w in history.windows(2) {
+            worst = worst.max((w[0][0] - w[0][1] - (w[1][2] - stored0)).abs());
+        }
+        let [delivered, vented, _] = history[history.len() - 2];
         println!(
-            "L = {length} m, T/h = {steps_per_delay}: delivered {delivered:e}, vented {vented:e}, \
-             stored {stored:e} m³, off by {error:e} m³ ({:e} relative), {} impacts",
-            error / vented,
-            c.downstream.impacts()
+            "L = {length} m, T/h = {steps_per_delay}: delivered {delivered:e}, vented {vented:e} m³, \
+             worst imbalance {worst:e} m³ ({:e} relative), {} impacts",
+            worst / vented,
+            c.value("valve", "impact_count").unwrap()
         );
         assert!(vented > 1e-5, "the valve must vent: {vented:e} m³");
-        assert!(
-            error.abs() < 1e-12 * vented,
-            "L = {length}: off by {error:e} m³"
-        );
+        assert!(worst < 1e-12 * vented, "L = {length}: off by {worst:e} m³");
     }
 }
 
@@ -51,7 +54,8 @@ fn the_tank_delivers_what_the_valve_vents_plus_the_line_stores() {
 #[test]
 fn the_vented_volume_is_the_integral_of_the_flow() {
     let (c, _) = quarter_wave(2.25, TANK, 16.0, None).unwrap();
-    let (mut one, mut fine) = (c.downstream.fmu.clone(), c.downstream.fmu);
+    let valve = c.model::<PortFmu<Tlm>>("valve").unwrap();
+    let (mut one, mut fine) = (valve.clone(), valve.clone());
     let (h, n) = (2e-3, 2000);
     one.do_step(0.0, h, false).unwrap();
     let mut flows = vec![fine.get_real(SiVar::ValveFlow).unwrap()];

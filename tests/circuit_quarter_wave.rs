@@ -3,10 +3,9 @@
 //! open equilibrium decays, above it grows into flutter; the rate and frequency of the measured
 //! oscillation are those of the rightmost root.
 
-use relief_valve::components::circuit_ends::{TlmValve, quarter_wave};
-use relief_valve::hydraulics::circuit::LineCircuit;
+use relief_valve::components::circuit_ends::quarter_wave;
+use relief_valve::components::system_run::NativeRun;
 use relief_valve::hydraulics::stability::{QuarterWave, Root};
-use relief_valve::hydraulics::tank::Tank;
 
 const TANK: f64 = 6e5;
 
@@ -14,7 +13,7 @@ fn linearisation() -> QuarterWave {
     quarter_wave(1.0, TANK, 16.0, Some(0.0)).unwrap().1
 }
 
-type Circuit = LineCircuit<Tank, TlmValve>;
+type Circuit = NativeRun;
 
 fn circuit(length: f64, steps_per_delay: f64, kick: f64) -> Circuit {
     quarter_wave(length, TANK, steps_per_delay, Some(kick))
@@ -71,10 +70,18 @@ fn measure(samples: &[(f64, f64)], half_period: f64, from: f64, to: f64) -> Root
 
 fn run(length: f64, steps_per_delay: f64, kick: f64, t_end: f64) -> (Vec<(f64, f64)>, Circuit) {
     let mut c = circuit(length, steps_per_delay, kick);
+    let lift = c.probe("valve", "lift").unwrap();
     let mut samples = Vec::new();
-    c.run_until(t_end, |c| samples.push((c.time(), c.downstream.lift())))
-        .unwrap();
+    c.run_until(t_end, |c| {
+        samples.push((c.time(), c.read(lift)?));
+        Ok(())
+    })
+    .unwrap();
     (samples, c)
+}
+
+fn impacts(c: &Circuit) -> f64 {
+    c.value("valve", "impact_count").unwrap()
 }
 
 #[test]
@@ -97,7 +104,7 @@ fn below_the_critical_length_a_disturbance_decays_above_it_grows() {
         let measured = measure(&samples, 0.5 * periods, from * periods, to * periods);
         println!(
             "L = {factor}·L_c: linearised {root:?}, measured {measured:?}, impacts {}",
-            c.downstream.impacts()
+            impacts(&c)
         );
         assert!(
             (measured.rate / root.rate - 1.0).abs() < 0.10,
@@ -122,8 +129,8 @@ fn below_the_critical_length_a_disturbance_decays_above_it_grows() {
             assert!(high - low > lift, "no flutter: {low} .. {high}");
             // On a line twice the critical length the flutter reaches the seat: impacts.
             let (_, c) = run(2.0 * critical.length, 16.0, 1e-4, 1.0);
-            println!("  2·L_c: {} impacts by t = 1 s", c.downstream.impacts());
-            assert!(c.downstream.impacts() > 0);
+            println!("  2·L_c: {} impacts by t = 1 s", impacts(&c));
+            assert!(impacts(&c) > 0.0);
         }
     }
 }

@@ -24,9 +24,9 @@ fn monolithic() -> f64 {
 
 fn split(h: f64) -> f64 {
     let mut c = circuit_ends::thesis_split(h).unwrap();
-    c.run_until(T_END, |_| ()).unwrap();
+    c.run_until(T_END, |_| Ok(())).unwrap();
     assert!((c.time() - T_END).abs() < 1e-9);
-    c.outputs().0
+    c.value("volume", "p").unwrap()
 }
 
 #[test]

@@ -1,18 +1,20 @@
-//! The valve FMUs of `relief_valve_port` as circuit components for the native reference
-//! (`crate::hydraulics::circuit`): the very adapters the FMUs run, driven through the model
-//! contract as a master drives them (set inputs, step, read outputs), so the native circuit and
-//! the co-simulation engines run the same code.
+//! The valve FMUs of `relief_valve_port` as circuit components of `crate::hydraulics::circuit`
+//! (a valve at the end of a native line): the very adapters the FMUs run, driven through the
+//! model contract as a master drives them (set inputs, step, read outputs). And the native runs
+//! of the quarter-wave and split thesis systems, from their one description in
+//! [`circuits`].
 
 use crate::fmi::model_interface::{FmiModel, Kind, ModelError};
-use crate::hydraulics::circuit::{LineCircuit, PressureDriven as PressureDrivenEnd, VolumeCircuit};
-use crate::hydraulics::line::{EndError, Line, LineParams, Port, TlmEnd};
-use crate::hydraulics::stability::{LineImpedance, LinearValve, QuarterWave};
-use crate::hydraulics::tank::Tank;
-use crate::hydraulics::volume::{PumpedVolume, VolumeParams};
-use crate::hydraulics::{PoppetValve, Scales, VolumeValve};
+use crate::hydraulics::PoppetValve;
+use crate::hydraulics::circuit::PressureDriven as PressureDrivenEnd;
+use crate::hydraulics::line::{EndError, Port, TlmEnd};
+use crate::hydraulics::stability::QuarterWave;
 
+use super::circuits::{self, QuarterWaveCase};
+pub use super::circuits::{THESIS_SPLIT_STEP, thesis_pump_flow};
 use super::relief_valve_port::{PortFmu, PressureDriven, Tlm};
 use super::si_variables::SiVar;
+use super::system_run::NativeRun;
 
 fn end_error(e: ModelError) -> EndError {
     EndError(e.0)
@@ -134,85 +136,30 @@ impl PressureDrivenEnd for PressureValve {
     }
 }
 
-/// The quarter-wave circuit, tank → line → TLM valve (the valve of hydraulics.md §2 on a line
-/// of `LineParams::DEFAULT` but for its length), at the valve's open equilibrium for the tank
-/// pressure, with the lift disturbed by the relative `kick`; communication step T/`steps_per_delay`.
-/// With `kick = None` it starts from rest instead: the valve shut, the line still at the tank
-/// pressure (what the QuarterWave system file does, as a system file cannot set a lift).
+/// The quarter-wave circuit of [`circuits::quarter_wave`], run natively: tank → line
+/// (`LineParams::DEFAULT` but for its length) → TLM valve, at the valve's open equilibrium
+/// for the tank pressure with the lift disturbed by the relative `kick`, or with `kick = None`
+/// from rest (the valve shut, the line at the tank pressure: what QuarterWave.ssp does);
+/// communication step T/`steps_per_delay`. With the linearisation about that equilibrium.
 pub fn quarter_wave(
     length: f64,
     tank_pressure: f64,
     steps_per_delay: f64,
     kick: Option<f64>,
-) -> Result<(LineCircuit<Tank, TlmValve>, QuarterWave), String> {
-    let params = LineParams {
+) -> Result<(NativeRun, QuarterWave), String> {
+    let case = QuarterWaveCase {
         length,
-        ..LineParams::DEFAULT
-    };
-    let valve = PoppetValve::EXAMPLE;
-    let linear = QuarterWave::new(
-        LinearValve::from(&valve),
-        LineImpedance {
-            impedance: params.impedance(),
-            wave_speed: params.wave_speed,
-        },
         tank_pressure,
-    )
-    .map_err(|e| e.to_string())?;
-    let eq = linear.equilibrium;
-    let (flow, lift) = match kick {
-        Some(kick) => (eq.flow, eq.lift * (1.0 + kick)),
-        None => (0.0, 0.0),
+        steps_per_delay,
+        kick,
     };
-    let line = Line::new(params, tank_pressure, flow).map_err(|e| e.to_string())?;
-    let [_, c2] = line.wave_variables();
-    let end = TlmValve::new(
-        &valve,
-        lift,
-        0.0,
-        [(SiVar::Wave, c2), (SiVar::Impedance, line.impedance())],
-    )
-    .map_err(|e| e.0)?;
-    if !(steps_per_delay.is_finite() && steps_per_delay > 0.0) {
-        return Err(format!("steps per delay {steps_per_delay} is not positive"));
-    }
-    let tank = Tank::new(tank_pressure).map_err(|e| e.to_string())?;
-    let circuit = LineCircuit::new(tank, line, end, params.delay() / steps_per_delay)
-        .map_err(|e| e.to_string())?;
-    Ok((circuit, linear))
+    let linear = case.linearisation().map_err(|e| e.0)?;
+    let run = NativeRun::new(&circuits::quarter_wave(&case).map_err(|e| e.0)?).map_err(|e| e.0)?;
+    Ok((run, linear))
 }
 
-/// The thesis's pump flow q = 0.01, in SI (m³/s) for the valve of hydraulics.md §2.
-pub fn thesis_pump_flow() -> f64 {
-    0.01 * Scales::of(&VolumeValve::EXAMPLE.valve).q_ref
-}
-
-/// The communication step of the split thesis system (s): about t_ref/220.
-pub const THESIS_SPLIT_STEP: f64 = 1e-5;
-
-/// pump → volume → pressure-driven valve (back pressure 0), the thesis model split in two
-/// components (`VolumeValve::EXAMPLE`, [`thesis_pump_flow`]), from the release state: the
-/// valve shut, the volume at the set pressure. What the ThesisSplit system file runs.
-pub fn thesis_split(step: f64) -> Result<VolumeCircuit<PressureValve>, String> {
-    let vv = VolumeValve::EXAMPLE;
-    let volume = PumpedVolume::new(
-        VolumeParams {
-            volume: vv.volume,
-            bulk_modulus: vv.bulk_modulus,
-        },
-        vv.valve.set_pressure,
-        thesis_pump_flow(),
-    )
-    .map_err(|e| e.to_string())?;
-    let valve = PressureValve::new(
-        &vv.valve,
-        0.0,
-        0.0,
-        [
-            (SiVar::InletPressure, vv.valve.set_pressure),
-            (SiVar::BackPressure, 0.0),
-        ],
-    )
-    .map_err(|e| e.0)?;
-    VolumeCircuit::new(volume, valve, step).map_err(|e| e.to_string())
+/// The split thesis system of [`circuits::thesis_split`] with communication step `step`, run
+/// natively: what the ThesisSplit system file runs.
+pub fn thesis_split(step: f64) -> Result<NativeRun, String> {
+    NativeRun::new(&circuits::thesis_split(step)).map_err(|e| e.0)
 }

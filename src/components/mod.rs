@@ -26,12 +26,15 @@
 //!    serialized FMU state bit for bit) cover it from then on.
 
 pub mod circuit_ends;
+pub mod circuits;
 pub mod prescribed_flow;
 pub mod pumped_volume;
 pub mod relief_valve;
 pub mod relief_valve_port;
 pub mod relief_valve_si;
 pub mod si_variables;
+pub mod system;
+pub mod system_run;
 pub mod tank;
 pub mod tlm_line;
 pub mod units;

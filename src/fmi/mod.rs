@@ -37,6 +37,7 @@ pub mod instance;
 pub mod logging;
 pub mod model_description;
 pub mod model_interface;
+pub mod native;
 pub mod registry;
 pub mod state_machine;
 pub mod variables;

@@ -12,6 +12,7 @@ use super::instance::{Instance, Status};
 use super::logging::{Category, Logger};
 use super::model_description;
 use super::model_interface::{FmiModel, Kind, Version};
+use super::native::{self, NativeModel};
 use super::variables::{Causality, Initial, VarType, Variability};
 
 /// One FMU of the shared library: what the FMI layer and the packager need of a model, as
@@ -27,6 +28,8 @@ pub struct Adapter {
     pub check: fn() -> Result<(), String>,
     /// The variables, type-erased (for documentation and tests that loop over the registry).
     pub rows: fn() -> Vec<Row>,
+    /// A Co-Simulation instance for an in-process master, its variables in the order of `rows`.
+    pub native: fn() -> Box<dyn NativeModel>,
     instantiate: fn(Version, Kind, String, Logger) -> Handle,
 }
 
@@ -80,6 +83,7 @@ pub const fn adapter<M: FmiModel>() -> Adapter {
         model_description: model_description::of_version::<M>,
         check: model_description::check::<M>,
         rows: rows_of::<M>,
+        native: native::instantiate::<M>,
         instantiate: instantiate_model::<M>,
     }
 }

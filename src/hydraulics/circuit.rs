@@ -1,8 +1,10 @@
 //! Circuits coupled in one process, exactly as a fixed-step co-simulation master couples the
 //! same components as FMUs: at each communication point every component first receives what
 //! the others output at the end of the last step, then all take the step with their inputs held
-//! (Jacobi). This is the native reference the engines are compared with; it owns no equation of
-//! its own, only the exchange.
+//! (Jacobi). It couples the library's own components (no FMI), for the tests and benchmarks of
+//! the pipe models; the native reference of the system files, which runs the FMUs' adapters
+//! from the systems' one description, is `crate::components::system_run::NativeRun`. It owns
+//! no equation of its own, only the exchange.
 //!
 //! Two couplings:
 //! - [`LineCircuit`]: a line with a [`TlmEnd`] at each port (tank → line → TLM valve, or

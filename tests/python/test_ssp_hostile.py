@@ -159,19 +159,26 @@ def test_an_fmu_refusal_reaches_the_error_line(extra, message, tmp_path):
     refused(QW, tmp_path, message, "--stop", "0.0108", *extra)
 
 
-def test_an_enumeration_binding_runs_in_fmpy_and_is_refused_clearly_by_libcosim(tmp_path):
-    # libcosim 0.0.6's SSP loader aborts on an ssv:Enumeration; the runner says so before it.
+def test_an_enumeration_binding_runs_in_both_engines_and_takes_effect(tmp_path):
+    # libcosim 0.0.6 ignores FMI 2.0 Enumeration variables and its SSP loader aborts on an
+    # ssv:Enumeration: the runner gives it a copy that declares them Integer (the same
+    # fmi2SetInteger call fmpy makes). The binding must change the run, alike in both.
     spoiled = spoiled_copy(tmp_path, replace(
         '<ssv:Parameter name="length"><ssv:Real value="2.25"/></ssv:Parameter>',
         '<ssv:Parameter name="length"><ssv:Real value="2.25"/></ssv:Parameter>'
         '<ssv:Parameter name="port2_sampling"><ssv:Enumeration value="point"/></ssv:Parameter>'))
-    out = tmp_path / "fmpy.csv"
-    r = run(spoiled, "fmpy", out, "--stop", "0.0108")
-    assert r.returncode == 0, r.stderr
-    out = tmp_path / "libcosim.csv"
-    r = run(spoiled, "libcosim", out, "--stop", "0.0108")
-    assert r.returncode == 2 and "libcosim 0.0.6's SSP loader aborts on an ssv:Enumeration" in r.stderr, r.stderr
-    assert len(r.stderr.splitlines()) == 1 and not out.exists()
+    results = {}
+    for engine in ENGINES:
+        for name, ssp in (("point", spoiled), ("mean", QW)):
+            out = tmp_path / f"{engine}-{name}.csv"
+            r = run(ssp, engine, out, "--stop", "0.0108")
+            assert r.returncode == 0, (engine, r.stderr)
+            results[engine, name] = rows(out)
+    for name in ("point", "mean"):
+        a, b = results["libcosim", name], results["fmpy", name]
+        assert len(a) == len(b) and all(abs(x - y) <= 1e-9 * max(1.0, abs(y))
+                                        for ra, rb in zip(a, b) for x, y in zip(ra, rb)), name
+    assert results["fmpy", "point"] != results["fmpy", "mean"]
 
 
 def test_not_an_ssp_archive_is_refused(tmp_path):

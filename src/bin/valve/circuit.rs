@@ -2,18 +2,21 @@
 //! a co-simulation master's exchange, as CSV and an SVG of pressure and lift; `--stability`
 //! prints the linearised critical length and frequencies instead (lossless, and with the line's
 //! friction of `--friction`); `--thesis-split` runs the
-//! split thesis system (pump → volume → pressure-driven valve) the same way.
+//! split thesis system (pump → volume → pressure-driven valve) the same way; `--system` one of
+//! the other system files' systems, sampled as the SSP runner samples it. Every run is the
+//! system's one description (`components::circuits`) run in process by `NativeRun`.
 
 use std::io::Write;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use relief_valve::analysis::plot::{Panel, Series, Style, render_svg};
-use relief_valve::components::circuit_ends::{
-    THESIS_SPLIT_STEP, ValveEnd, quarter_wave, thesis_split,
-};
+use relief_valve::components::circuit_ends::{THESIS_SPLIT_STEP, quarter_wave, thesis_split};
+use relief_valve::components::circuits::{self, WaterHammerCase};
 use relief_valve::components::relief_valve_port::{PortFmu, PressureDriven, Tlm};
 use relief_valve::components::si_variables::SiVar;
+use relief_valve::components::system::SystemError;
+use relief_valve::components::system_run::NativeRun;
 use relief_valve::fmi::model_interface::FmiModel;
 use relief_valve::fmi::variables::{VarType, Variable};
 use relief_valve::hydraulics::friction::{FrictionModel, FrictionParams};
@@ -78,6 +81,21 @@ pub struct CircuitArgs {
     /// The communication step of --thesis-split (s).
     #[arg(value_parser = crate::common::number, allow_negative_numbers = true, long, default_value_t = THESIS_SPLIT_STEP, requires = "thesis_split")]
     pub step: f64,
+    /// Run the system of another system file instead, to --t-end, at its own step, and write
+    /// what `fmu-build/ssp_run.py` writes for it (time and component.connector for every
+    /// connector, after each step): water-hammer (WaterHammer.ssp: tank → pipe with steady
+    /// friction → valve closing) or quarter-wave-real-pipe (QuarterWaveRealPipe.ssp: the
+    /// quarter-wave circuit on a pipe with unsteady friction, 16 reaches, cavitation on).
+    #[arg(long, value_enum, conflicts_with_all = ["length", "tank_pressure", "steps_per_delay",
+        "kick", "from_rest", "svg", "stability", "thesis_split"])]
+    pub system: Option<SystemFile>,
+}
+
+/// The systems of `--system`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SystemFile {
+    WaterHammer,
+    QuarterWaveRealPipe,
 }
 
 /// The friction models of `--friction`.
@@ -173,6 +191,9 @@ pub fn run(args: &CircuitArgs) -> CliResult {
     if args.thesis_split {
         return run_thesis_split(args);
     }
+    if let Some(system) = args.system {
+        return run_system(system, args);
+    }
     if args.length <= 0.0 {
         return Err(CliError(format!(
             "--length {} must be positive",
@@ -210,7 +231,7 @@ pub fn run(args: &CircuitArgs) -> CliResult {
             "critical_length_m": critical.length,
             "critical_frequency_hz": critical.root.frequency(),
             "quarter_wave_frequency_at_critical_length_hz": critical.quarter_wave_frequency,
-            "quarter_wave_frequency_hz": circuit.line.params().wave_speed / (4.0 * args.length),
+            "quarter_wave_frequency_hz": LineParams::DEFAULT.wave_speed / (4.0 * args.length),
             "valve_frequency_hz": critical.valve_frequency,
             "length_m": args.length,
             "root_at_length": at_length.map(|r| serde_json::json!({
@@ -235,21 +256,27 @@ pub fn run(args: &CircuitArgs) -> CliResult {
         "--length, --steps-per-delay",
     )?;
     let mut rows = Vec::new();
+    let probes = [
+        ("tank", "q"),
+        ("valve", "mean_pressure"),
+        ("valve", "mean_flow"),
+        ("valve", "lift"),
+    ]
+    .map(|(part, var)| circuit.probe(part, var));
+    let probes = probes
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| CliError(e.0))?;
     circuit
         .run_until(args.t_end, |c| {
-            let [tank, valve] = c.ports();
-            rows.push((
-                [
-                    c.time(),
-                    tank.flow,
-                    valve.pressure,
-                    -valve.flow,
-                    c.downstream.lift(),
-                ],
-                event_values(&c.downstream),
-            ));
+            let mut row = [c.time(), 0.0, 0.0, 0.0, 0.0];
+            for (slot, probe) in row[1..].iter_mut().zip(&probes) {
+                *slot = c.read(*probe)?;
+            }
+            rows.push((row, event_values::<PortFmu<Tlm>>(c, "valve")));
+            Ok(())
         })
-        .map_err(|e| CliError(e.to_string()))?;
+        .map_err(|e| CliError(e.0))?;
     write_rows::<PortFmu<Tlm>, 5>(
         &args.output,
         ["time", "tank_flow", "valve_pressure", "valve_flow", "lift"],
@@ -275,7 +302,74 @@ pub fn run(args: &CircuitArgs) -> CliResult {
         "{} samples to {}; {} impacts",
         rows.len(),
         args.output.display(),
-        circuit.downstream.impacts()
+        impacts(&circuit)?
+    ))?;
+    Ok(())
+}
+
+/// The valve's impacts so far.
+fn impacts(run: &NativeRun) -> CliResult<f64> {
+    run.value("valve", "impact_count")
+        .map_err(|e| CliError(e.0))
+}
+
+/// `--system`: the system of a system file, sampled after every step as the SSP runner does.
+fn run_system(choice: SystemFile, args: &CircuitArgs) -> CliResult {
+    let system = match choice {
+        SystemFile::WaterHammer => circuits::water_hammer(&WaterHammerCase::FILE),
+        SystemFile::QuarterWaveRealPipe => circuits::quarter_wave_real_pipe(
+            relief_valve::hydraulics::friction::FrictionModel::Unsteady,
+        ),
+    }
+    .map_err(|e| CliError(e.0))?;
+    check_rows(args.t_end, system.step, "--system")?;
+    let mut run = NativeRun::new(&system).map_err(|e| CliError(e.0))?;
+    let mut columns = Vec::new();
+    let mut header = vec!["time".to_string()];
+    for part in &system.parts {
+        for name in &part.connectors {
+            columns.push(run.probe(part.name, name).map_err(|e| CliError(e.0))?);
+            header.push(format!("{}.{name}", part.name));
+        }
+    }
+    let integer: Vec<bool> = system
+        .parts
+        .iter()
+        .flat_map(|p| p.connectors.iter().map(move |c| (p, c)))
+        .map(|(p, c)| p.row(c).map(|(_, r)| r.ty != VarType::Real))
+        .collect::<Result<_, _>>()
+        .map_err(|e: SystemError| CliError(e.0))?;
+    let mut rows: Vec<String> = Vec::new();
+    run.run_until(args.t_end, |r| {
+        if r.time() == 0.0 {
+            return Ok(()); // the runner's first row is after the first step
+        }
+        let mut fields = vec![format!("{:e}", r.time())];
+        for (probe, integer) in columns.iter().zip(&integer) {
+            let v = r.read(*probe)?;
+            fields.push(if *integer {
+                format!("{}", v as i64)
+            } else {
+                format!("{v:e}")
+            });
+        }
+        rows.push(fields.join(","));
+        Ok(())
+    })
+    .map_err(|e| CliError(e.0))?;
+    let mut out = OutputFile::create(&args.output)?;
+    let head = writeln!(out.writer(), "{}", header.join(","));
+    head.map_err(|e| out.failed(e))?;
+    for row in &rows {
+        let line = writeln!(out.writer(), "{row}");
+        line.map_err(|e| out.failed(e))?;
+    }
+    out.finish()?;
+    crate::common::println(format!(
+        "{} samples of {} to {}",
+        rows.len(),
+        system.name,
+        args.output.display()
     ))?;
     Ok(())
 }
@@ -292,15 +386,22 @@ fn run_thesis_split(args: &CircuitArgs) -> CliResult {
     check_rows(args.t_end, args.step, "--step")?;
     let mut circuit = thesis_split(args.step).map_err(CliError)?;
     let mut rows = Vec::new();
+    let probes = [("volume", "p"), ("valve", "valve_flow"), ("valve", "lift")]
+        .map(|(part, var)| circuit.probe(part, var));
+    let probes = probes
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| CliError(e.0))?;
     circuit
         .run_until(args.t_end, |c| {
-            let (pressure, flow) = c.outputs();
-            rows.push((
-                [c.time(), pressure, flow, c.valve.lift()],
-                event_values(&c.valve),
-            ));
+            let mut row = [c.time(), 0.0, 0.0, 0.0];
+            for (slot, probe) in row[1..].iter_mut().zip(&probes) {
+                *slot = c.read(*probe)?;
+            }
+            rows.push((row, event_values::<PortFmu<PressureDriven>>(c, "valve")));
+            Ok(())
         })
-        .map_err(|e| CliError(e.to_string()))?;
+        .map_err(|e| CliError(e.0))?;
     write_rows::<PortFmu<PressureDriven>, 4>(
         &args.output,
         ["time", "volume_pressure", "valve_flow", "lift"],
@@ -310,7 +411,7 @@ fn run_thesis_split(args: &CircuitArgs) -> CliResult {
         "{} samples to {}; {} impacts",
         rows.len(),
         args.output.display(),
-        circuit.valve.impacts()
+        impacts(&circuit)?
     ))?;
     Ok(())
 }
@@ -358,14 +459,21 @@ fn event_columns<M: FmiModel<Key = SiVar>>() -> Vec<&'static Variable<SiVar>> {
         .collect()
 }
 
-/// Those outputs of the valve now, as CSV fields (integers as integers, times exactly).
-fn event_values<M: FmiModel<Key = SiVar>>(valve: &ValveEnd<M>) -> CliResult<Vec<String>> {
+/// Those outputs of the valve `part` (an `M`) now, as CSV fields (integers as integers, times
+/// exactly).
+fn event_values<M: FmiModel<Key = SiVar>>(run: &NativeRun, part: &str) -> CliResult<Vec<String>> {
+    let valve = run.model::<M>(part).ok_or_else(|| {
+        CliError(format!(
+            "{part} is no {}",
+            M::description().model_identifier
+        ))
+    })?;
     event_columns::<M>()
         .iter()
         .map(|v| match v.ty {
-            VarType::Real => valve.fmu.get_real(v.key).map(|x| format!("{x:e}")),
+            VarType::Real => valve.get_real(v.key).map(|x| format!("{x:e}")),
             VarType::Integer | VarType::Enumeration => {
-                valve.fmu.get_integer(v.key).map(|n| n.to_string())
+                valve.get_integer(v.key).map(|n| n.to_string())
             }
         })
         .collect::<Result<_, _>>()
