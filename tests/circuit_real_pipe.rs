@@ -241,9 +241,12 @@ fn growth_rates_with_friction_match_the_linear_analysis() {
                 rightmost.rate, windows[0], windows[1], windows[2]
             );
             if friction == FrictionModel::Unsteady {
-                // A finding, not checked: the unsteady line's return keeps slowing (Zielke's
-                // laminar weighting holds memory terms of seconds, d²/(4ν·26.4) = 3.8 s here,
-                // whose slow real roots lie near the origin; see the report of issue 17).
+                // A finding, not checked: the unsteady line's return keeps slowing. Its
+                // linearisation has a ladder of slow real roots from the exponential terms of
+                // Zielke's weighting (memory times up to d²/(4ν·26.4) = 3.8 s here): seeded along
+                // the real axis, roots_near finds -5.9, -9.4, -11.4, -15.7, -24.8 /s at 0.8·L_c,
+                // none of them seen by its default seeds; the simulated return slows from
+                // -26 /s (0.1 s) to -1.2 /s (1.1–1.5 s), at a lift deviation of 1e-12 m.
                 continue;
             }
             for rate in windows {
