@@ -9,8 +9,9 @@
 //!   the operating point behind the mean friction drop with a small kick, within 10 % of the
 //!   rightmost root's real part at the same length (and its frequency within 5 %); for friction
 //!   none, steady and unsteady.
-//! - What the circuit refuses before any work: a step the line cannot take, a shaped valve,
-//!   two fluids.
+//! - A real valve's stop reaches the circuit's valve.
+//! - What the circuit refuses before any work: a step the line cannot take, a start at the
+//!   equilibrium of a valve whose shape moves it, two fluids.
 
 use relief_valve::components::circuit_ends::{TlmValve, quarter_wave, quarter_wave_pipe};
 use relief_valve::hydraulics::PoppetValve;
@@ -283,10 +284,19 @@ fn what_the_circuit_cannot_run_is_refused_before_any_work() {
     );
     let e = refused(&valve, &pipe, 8.0);
     assert!(e.contains("reaches = 16"), "{e}");
-    let mut shaped = valve;
-    shaped.shape.max_lift = 2e-3;
-    let e = refused(&shaped, &pipe, 16.0);
-    assert!(e.contains("max_lift"), "{e}");
+    // A shape that moves the open equilibrium (x* = 0.76 mm here) cannot start there; from
+    // rest it runs.
+    let mut stopped = valve;
+    stopped.shape.max_lift = 5e-4;
+    let e = refused(&stopped, &pipe, 16.0);
+    assert!(e.contains("max_lift = 0.0005 m"), "{e}");
+    let mut flow_force = valve;
+    flow_force.shape.area_coefficients = [0.3, 0.0, 0.0];
+    flow_force.shape.max_lift = 2e-3;
+    refused(&flow_force, &pipe, 16.0);
+    for v in [stopped, flow_force] {
+        quarter_wave_pipe(&v, &pipe, TANK, 16.0, None).unwrap();
+    }
     let e = refused(
         &valve,
         &PipeSpec {
@@ -298,4 +308,28 @@ fn what_the_circuit_cannot_run_is_refused_before_any_work() {
     assert!(e.contains("998.2 kg/m3") && e.contains("1000 kg/m3"), "{e}");
     let e = refused(&valve, &PipeSpec { reaches: 0, ..pipe }, 16.0);
     assert!(e.contains("reaches = 0"), "{e}");
+}
+
+#[test]
+fn the_valves_stop_reaches_the_circuit() {
+    // Above L_c the flutter grows to the size of the open lift x*; a stop at 1.2·x* holds it.
+    let (_, linear) = circuit(&steel(), 16.0, 0.0);
+    let critical = linear.critical(0.05, 100.0).unwrap();
+    let pipe = steel().with_length(1.5 * critical.length);
+    let x_star = linear.operating(pipe.length).lift;
+    let highest = |valve: &PoppetValve| {
+        let (mut c, _) = quarter_wave_pipe(valve, &pipe, TANK, 16.0, Some(1e-3)).unwrap();
+        let mut high = 0.0f64;
+        c.run_until(0.4, |c| high = high.max(c.downstream.lift()))
+            .unwrap();
+        high
+    };
+    let free = highest(&PoppetValve::EXAMPLE);
+    let mut stopped = PoppetValve::EXAMPLE;
+    stopped.shape.max_lift = 1.2 * x_star;
+    let held = highest(&stopped);
+    println!("x* = {x_star:e} m; highest lift free {free:e} m, with the stop {held:e} m");
+    assert!(free > 1.5 * x_star, "{free} vs {x_star}");
+    assert!(held <= stopped.shape.max_lift * (1.0 + 1e-12), "{held}");
+    assert!(held > 0.99 * stopped.shape.max_lift, "{held}");
 }

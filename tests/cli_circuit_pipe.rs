@@ -215,9 +215,12 @@ fn bad_pipes_and_steps_are_refused_and_nothing_is_written() {
         (
             vec![
                 "--params".into(),
-                f.write("shaped.toml", &format!("{VALVE}\nmax_lift = 2e-3\n")),
+                f.write(
+                    "shaped.toml",
+                    &format!("{VALVE}\nmax_lift = 2e-3\narea_coefficients = [0.3, 0.0, 0.0]\n"),
+                ),
             ],
-            "max_lift",
+            "start from rest",
         ),
         (
             vec![

@@ -214,8 +214,10 @@ pub fn quarter_wave(
 /// drop ([`QuarterWave::operating`]), the line in the steady flow of that equilibrium with its
 /// friction profile, the lift disturbed by the relative `kick`; with `None`, from rest (valve
 /// shut, line at the tank pressure). The valve and the pipe must carry one fluid (the same
-/// density); a shaped valve (hydraulics.md §6) is refused until the valve FMU's parameters reach
-/// the circuit ([`set_valve`] sets the thesis valve's only).
+/// density). A real valve's shape (hydraulics.md §6) reaches the valve FMU ([`set_valve`]);
+/// the linearisation is the thesis valve's, so the start at the equilibrium (and the linear
+/// analysis) is refused for a shape that moves it (f(x), Cd(x), or a stop at or below the open
+/// lift), which runs from rest.
 pub fn quarter_wave_pipe(
     valve: &PoppetValve,
     pipe: &PipeSpec,
@@ -225,14 +227,6 @@ pub fn quarter_wave_pipe(
 ) -> Result<(LineCircuit<Tank, TlmValve, MocLine>, QuarterWave), String> {
     valve.validate().map_err(|e| e.to_string())?;
     pipe.validate().map_err(|e| e.to_string())?;
-    if valve.shape != SiShape::THESIS {
-        return Err(
-            "the valve file gives a real valve's shape (max_lift, stop_restitution, \
-             area_coefficients, area_cap or discharge_coefficients), which the circuit's valve \
-             cannot take yet: refused rather than run as the thesis valve"
-                .into(),
-        );
-    }
     if (valve.density - pipe.density).abs() > 1e-12 * pipe.density {
         return Err(format!(
             "the valve's density = {} kg/m3 and the pipe's density = {} kg/m3 differ: the \
@@ -256,6 +250,14 @@ pub fn quarter_wave_pipe(
     let (flow, lift) = match kick {
         Some(kick) => {
             let eq = linear.operating(pipe.length);
+            if !linear_as_thesis(&valve.shape, eq.lift) {
+                return Err(format!(
+                    "the valve's shape (area_coefficients, discharge_coefficients, or max_lift \
+                     = {} m at or below the open lift {} m) moves its open equilibrium, which \
+                     the linearisation does not include yet: start from rest",
+                    valve.shape.max_lift, eq.lift
+                ));
+            }
             (eq.flow, eq.lift * (1.0 + kick))
         }
         None => (0.0, 0.0),
@@ -273,6 +275,14 @@ pub fn quarter_wave_pipe(
     let step = params.line.delay() / steps_per_delay;
     let circuit = LineCircuit::new(tank, line, end, step).map_err(|e| e.to_string())?;
     Ok((circuit, linear))
+}
+
+/// Whether a valve of this shape has the thesis valve's open equilibrium and linearisation at
+/// the lift `lift` (m): f ≡ 1, a constant Cd, and no stop at or below the lift.
+fn linear_as_thesis(shape: &SiShape, lift: f64) -> bool {
+    shape.area_coefficients == [0.0; 3]
+        && shape.discharge_coefficients == [0.0; 2]
+        && shape.max_lift > lift
 }
 
 /// The thesis's pump flow q = 0.01, in SI (m³/s) for the valve of hydraulics.md §2.

@@ -1,8 +1,10 @@
-//! `valve circuit`: the quarter-wave circuit (tank → lossless line → TLM valve) run natively with
-//! a co-simulation master's exchange, as CSV and an SVG of pressure and lift; `--stability`
+//! `valve circuit`: the quarter-wave circuit (tank → line → TLM valve) run natively with a
+//! co-simulation master's exchange, as CSV and an SVG of pressure and lift; `--stability`
 //! prints the linearised critical length and frequencies instead (lossless, and with the line's
-//! friction of `--friction`); `--thesis-split` runs the
-//! split thesis system (pump → volume → pressure-driven valve) the same way.
+//! friction of `--friction`, or the `--pipe` file's own); `--thesis-split` runs the split thesis
+//! system (pump → volume → pressure-driven valve) the same way. The line is the built-in
+//! lossless 20 mm water pipe, or with `--pipe PIPE.toml` the user's pipe by the method of
+//! characteristics; the valve the worked example of hydraulics.md §2, or `--params VALVE.toml`.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -43,7 +45,9 @@ pub struct CircuitArgs {
     pub tank_pressure: Option<f64>,
     /// The valve from an SI valve file (TOML, or JSON when the name ends in .json; the keys of
     /// examples/valve-si.toml) instead of the built-in worked example; its volume and pump flow
-    /// play no part here.
+    /// play no part here. A real valve's shape (hydraulics.md §6) runs too; one that moves the
+    /// open equilibrium (f(x), Cd(x), a stop at or below the open lift) only --from-rest, as
+    /// the linearisation is the thesis valve's.
     #[arg(long, value_name = "VALVE.toml")]
     pub params: Option<PathBuf>,
     /// The line from a pipe file (TOML, or JSON when the name ends in .json; the keys of
