@@ -75,6 +75,23 @@ fn stability_uses_the_pipes_own_friction() {
     let lossless_pipe = f.write("lossless.toml", &PIPE.replace("\"steady\"", "\"none\""));
     let report = json(&["circuit", "--stability", "--pipe", &lossless_pipe]);
     assert!(report["with_friction"].is_null());
+    // The linearisation needs no step: a pipe of 32 reaches with the default 16 steps per
+    // delay (a run would refuse them), and --steps-per-delay has no effect there.
+    let fine = f.write("fine.toml", &PIPE.replace("reaches = 16", "reaches = 32"));
+    let report = json(&["circuit", "--stability", "--pipe", &fine]);
+    assert!(report["with_friction"]["critical_length_m"].is_number());
+    run(
+        &[
+            "circuit",
+            "--stability",
+            "--pipe",
+            &fine,
+            "--steps-per-delay",
+            "64",
+        ],
+        DEADLINE,
+    )
+    .assert_refused("--steps-per-delay has no effect with --stability");
     // --length overrides the file's.
     let report = json(&["circuit", "--stability", "--pipe", &pipe, "--length", "3"]);
     assert_eq!(report["length_m"], 3.0);

@@ -10,7 +10,7 @@ use crate::hydraulics::moc_line::MocLine;
 use crate::hydraulics::pipe::TlmLine;
 use crate::hydraulics::pipe_file::PipeSpec;
 use crate::hydraulics::si_params::SiShape;
-use crate::hydraulics::stability::{LineImpedance, LinearValve, QuarterWave};
+use crate::hydraulics::stability::{Equilibrium, LineImpedance, LinearValve, QuarterWave};
 use crate::hydraulics::tank::Tank;
 use crate::hydraulics::volume::{PumpedVolume, VolumeParams};
 use crate::hydraulics::{PoppetValve, Scales, VolumeValve};
@@ -225,39 +225,13 @@ pub fn quarter_wave_pipe(
     steps_per_delay: f64,
     kick: Option<f64>,
 ) -> Result<(LineCircuit<Tank, TlmValve, MocLine>, QuarterWave), String> {
-    valve.validate().map_err(|e| e.to_string())?;
-    pipe.validate().map_err(|e| e.to_string())?;
-    if (valve.density - pipe.density).abs() > 1e-12 * pipe.density {
-        return Err(format!(
-            "the valve's density = {} kg/m3 and the pipe's density = {} kg/m3 differ: the \
-             circuit carries one fluid",
-            valve.density, pipe.density
-        ));
-    }
+    let linear = pipe_linearisation(valve, pipe, tank_pressure)?;
     pipe.check_steps_per_delay(steps_per_delay)
         .map_err(|e| e.to_string())?;
     let params = pipe.moc_params();
-    let lossless = QuarterWave::new(
-        LinearValve::from(valve),
-        pipe.line_impedance(),
-        tank_pressure,
-    )
-    .map_err(|e| e.to_string())?;
-    let linear = match pipe.pipe_friction(true) {
-        Some(friction) => lossless.with_friction(friction),
-        None => lossless,
-    };
     let (flow, lift) = match kick {
         Some(kick) => {
-            let eq = linear.operating(pipe.length);
-            if !linear_as_thesis(&valve.shape, eq.lift) {
-                return Err(format!(
-                    "the valve's shape (area_coefficients, discharge_coefficients, or max_lift \
-                     = {} m at or below the open lift {} m) moves its open equilibrium, which \
-                     the linearisation does not include yet: start from rest",
-                    valve.shape.max_lift, eq.lift
-                ));
-            }
+            let eq = linear_equilibrium(valve, &linear, pipe.length)?;
             (eq.flow, eq.lift * (1.0 + kick))
         }
         None => (0.0, 0.0),
@@ -275,6 +249,65 @@ pub fn quarter_wave_pipe(
     let step = params.line.delay() / steps_per_delay;
     let circuit = LineCircuit::new(tank, line, end, step).map_err(|e| e.to_string())?;
     Ok((circuit, linear))
+}
+
+/// The linearisation of [`quarter_wave_pipe`]'s circuit alone (`valve circuit --stability
+/// --pipe`), which needs no communication step: the pipe's friction included, a valve whose
+/// shape moves its open equilibrium refused.
+pub fn quarter_wave_pipe_linear(
+    valve: &PoppetValve,
+    pipe: &PipeSpec,
+    tank_pressure: f64,
+) -> Result<QuarterWave, String> {
+    let linear = pipe_linearisation(valve, pipe, tank_pressure)?;
+    linear_equilibrium(valve, &linear, pipe.length)?;
+    Ok(linear)
+}
+
+/// Checks valve and pipe (one fluid) and linearises them about the tank pressure.
+fn pipe_linearisation(
+    valve: &PoppetValve,
+    pipe: &PipeSpec,
+    tank_pressure: f64,
+) -> Result<QuarterWave, String> {
+    valve.validate().map_err(|e| e.to_string())?;
+    pipe.validate().map_err(|e| e.to_string())?;
+    if (valve.density - pipe.density).abs() > 1e-12 * pipe.density {
+        return Err(format!(
+            "the valve's density = {} kg/m3 and the pipe's density = {} kg/m3 differ: the \
+             circuit carries one fluid",
+            valve.density, pipe.density
+        ));
+    }
+    let lossless = QuarterWave::new(
+        LinearValve::from(valve),
+        pipe.line_impedance(),
+        tank_pressure,
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(match pipe.pipe_friction(true) {
+        Some(friction) => lossless.with_friction(friction),
+        None => lossless,
+    })
+}
+
+/// The open equilibrium behind the line's mean friction drop, refused for a valve whose shape
+/// moves it (the linearisation is the thesis valve's).
+fn linear_equilibrium(
+    valve: &PoppetValve,
+    linear: &QuarterWave,
+    length: f64,
+) -> Result<Equilibrium, String> {
+    let eq = linear.operating(length);
+    if !linear_as_thesis(&valve.shape, eq.lift) {
+        return Err(format!(
+            "the valve's shape (area_coefficients, discharge_coefficients, or max_lift = {} m \
+             at or below the open lift {} m) moves its open equilibrium, which the \
+             linearisation does not include yet: start from rest",
+            valve.shape.max_lift, eq.lift
+        ));
+    }
+    Ok(eq)
 }
 
 /// Whether a valve of this shape has the thesis valve's open equilibrium and linearisation at

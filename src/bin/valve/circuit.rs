@@ -12,7 +12,8 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use relief_valve::analysis::plot::{Panel, Series, Style, render_svg};
 use relief_valve::components::circuit_ends::{
-    THESIS_SPLIT_STEP, TlmValve, ValveEnd, quarter_wave, quarter_wave_pipe, thesis_split,
+    THESIS_SPLIT_STEP, TlmValve, ValveEnd, quarter_wave, quarter_wave_pipe,
+    quarter_wave_pipe_linear, thesis_split,
 };
 use relief_valve::components::relief_valve_port::{PortFmu, PressureDriven, Tlm};
 use relief_valve::components::si_variables::SiVar;
@@ -306,36 +307,10 @@ pub fn run(args: &CircuitArgs) -> CliResult {
         young_modulus: None,
         wall_thickness: None,
     });
-    pipe.check_steps_per_delay(args.steps_per_delay)
-        .map_err(|e| {
-            CliError(format!(
-                "--steps-per-delay {}: {e}",
-                readable(args.steps_per_delay)
-            ))
-        })?;
-    if !args.stability {
-        let step = pipe.line_params().delay() / args.steps_per_delay;
-        check_rows(args.t_end, step, "--length, --steps-per-delay")?;
-        let updates = (args.t_end / step).ceil() * pipe.reaches as f64;
-        if updates > MAX_REACH_UPDATES {
-            return Err(CliError(format!(
-                "--t-end {} over {} reaches is {} reach updates, more than {}",
-                readable(args.t_end),
-                pipe.reaches,
-                readable(updates),
-                readable(MAX_REACH_UPDATES)
-            )));
-        }
-    }
-    let (circuit, linear) = quarter_wave_pipe(
-        &parts.valve,
-        &pipe,
-        parts.tank_pressure,
-        args.steps_per_delay,
-        kick,
-    )
-    .map_err(CliError)?;
     if args.stability {
+        // The linearisation alone: the step plays no part.
+        let linear =
+            quarter_wave_pipe_linear(&parts.valve, &pipe, parts.tank_pressure).map_err(CliError)?;
         let lossless = QuarterWave {
             pipe: None,
             ..linear
@@ -343,6 +318,33 @@ pub fn run(args: &CircuitArgs) -> CliResult {
         let friction = linear.pipe.is_some().then_some(linear);
         return print_stability(&lossless, friction.as_ref(), &parts, pipe.wave_speed());
     }
+    pipe.check_steps_per_delay(args.steps_per_delay)
+        .map_err(|e| {
+            CliError(format!(
+                "--steps-per-delay {}: {e}",
+                readable(args.steps_per_delay)
+            ))
+        })?;
+    let step = pipe.line_params().delay() / args.steps_per_delay;
+    check_rows(args.t_end, step, "--length, --steps-per-delay")?;
+    let updates = (args.t_end / step).ceil() * pipe.reaches as f64;
+    if updates > MAX_REACH_UPDATES {
+        return Err(CliError(format!(
+            "--t-end {} over {} reaches is {} reach updates, more than {}",
+            readable(args.t_end),
+            pipe.reaches,
+            readable(updates),
+            readable(MAX_REACH_UPDATES)
+        )));
+    }
+    let (circuit, _) = quarter_wave_pipe(
+        &parts.valve,
+        &pipe,
+        parts.tank_pressure,
+        args.steps_per_delay,
+        kick,
+    )
+    .map_err(CliError)?;
     simulate(circuit, args, &parts)
 }
 

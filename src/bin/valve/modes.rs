@@ -58,6 +58,12 @@ const RULES: &[Rule] = &[
     ),
     (
         "circuit",
+        "steps_per_delay",
+        |m| !set(m, "stability"),
+        "with --stability",
+    ),
+    (
+        "circuit",
         "t_end",
         |m| !set(m, "stability"),
         "with --stability",
