@@ -6,22 +6,38 @@
 
 use crate::fmi::model_interface::{FmiModel, Kind, ModelError};
 use crate::hydraulics::PoppetValve;
-use crate::hydraulics::circuit::PressureDriven as PressureDrivenEnd;
+use crate::hydraulics::circuit::{LineCircuit, PressureDriven as PressureDrivenEnd};
 use crate::hydraulics::line::{EndError, Port, TlmEnd};
-use crate::hydraulics::stability::QuarterWave;
+use crate::hydraulics::moc_line::MocLine;
+use crate::hydraulics::pipe::TlmLine;
+use crate::hydraulics::pipe_file::PipeSpec;
+use crate::hydraulics::si_params::SiShape;
+use crate::hydraulics::stability::{Equilibrium, LinearValve, QuarterWave};
+use crate::hydraulics::tank::Tank;
 
 use super::circuits::{self, QuarterWaveCase};
 pub use super::circuits::{THESIS_SPLIT_STEP, thesis_pump_flow};
 use super::relief_valve_port::{PortFmu, PressureDriven, Tlm};
-use super::si_variables::SiVar;
+use super::si_variables::{ShapeSettings, SiVar};
 use super::system_run::NativeRun;
 
 fn end_error(e: ModelError) -> EndError {
     EndError(e.0)
 }
 
-/// Sets the valve's SI parameters on an adapter.
+/// Sets the valve's SI parameters on an adapter, its shape (hydraulics.md §6) included: the
+/// stop and cap switches (on where `v.shape` has them finite) and the values behind them.
+/// The shape's whole domain is checked when the adapter is initialized.
 fn set_valve<M: FmiModel<Key = SiVar>>(m: &mut M, v: &PoppetValve) -> Result<(), ModelError> {
+    let shape = ShapeSettings::of(&v.shape);
+    for (key, on) in [
+        (SiVar::LiftStop, shape.lift_stop),
+        (SiVar::AreaCapped, shape.area_capped),
+    ] {
+        m.set_integer(key, i32::from(on))?;
+    }
+    let [a1, a2, a3] = shape.area_coefficients;
+    let [b1, b2] = shape.discharge_coefficients;
     for (key, value) in [
         (SiVar::Mass, v.mass),
         (SiVar::Stiffness, v.stiffness),
@@ -32,6 +48,14 @@ fn set_valve<M: FmiModel<Key = SiVar>>(m: &mut M, v: &PoppetValve) -> Result<(),
         (SiVar::Density, v.density),
         (SiVar::Restitution, v.restitution),
         (SiVar::BypassTolerance, v.bypass_tolerance),
+        (SiVar::MaxLift, shape.max_lift),
+        (SiVar::StopRestitution, shape.stop_restitution),
+        (SiVar::AreaCoefficient1, a1),
+        (SiVar::AreaCoefficient2, a2),
+        (SiVar::AreaCoefficient3, a3),
+        (SiVar::AreaCap, shape.area_cap),
+        (SiVar::DischargeCoefficient1, b1),
+        (SiVar::DischargeCoefficient2, b2),
     ] {
         m.set_real(key, value)?;
     }
@@ -156,6 +180,119 @@ pub fn quarter_wave(
     let linear = case.linearisation().map_err(|e| e.0)?;
     let run = NativeRun::new(&circuits::quarter_wave(&case).map_err(|e| e.0)?).map_err(|e| e.0)?;
     Ok((run, linear))
+}
+
+/// The quarter-wave circuit with the user's valve and pipe (`valve circuit --params --pipe`):
+/// tank → method-of-characteristics line ([`MocLine`], the pipe's friction, reaches and
+/// cavitation) → TLM valve, communication step T/`steps_per_delay` (a whole multiple of the
+/// reaches, [`PipeSpec::check_steps_per_delay`]). The linearisation returned carries the pipe's
+/// friction ([`PipeSpec::pipe_friction`], `None` for a lossless pipe). With `kick` the run starts
+/// at its operating point: the valve open at the equilibrium behind the line's mean friction
+/// drop ([`QuarterWave::operating`]), the line in the steady flow of that equilibrium with its
+/// friction profile, the lift disturbed by the relative `kick`; with `None`, from rest (valve
+/// shut, line at the tank pressure). The valve and the pipe must carry one fluid (the same
+/// density). A real valve's shape (hydraulics.md §6) reaches the valve FMU ([`set_valve`]);
+/// the linearisation is the thesis valve's, so the start at the equilibrium (and the linear
+/// analysis) is refused for a shape that moves it (f(x), Cd(x), or a stop at or below the open
+/// lift), which runs from rest.
+pub fn quarter_wave_pipe(
+    valve: &PoppetValve,
+    pipe: &PipeSpec,
+    tank_pressure: f64,
+    steps_per_delay: f64,
+    kick: Option<f64>,
+) -> Result<(LineCircuit<Tank, TlmValve, MocLine>, QuarterWave), String> {
+    let linear = pipe_linearisation(valve, pipe, tank_pressure)?;
+    pipe.check_steps_per_delay(steps_per_delay)
+        .map_err(|e| e.to_string())?;
+    let params = pipe.moc_params();
+    let (flow, lift) = match kick {
+        Some(kick) => {
+            let eq = linear_equilibrium(valve, &linear, pipe.length)?;
+            (eq.flow, eq.lift * (1.0 + kick))
+        }
+        None => (0.0, 0.0),
+    };
+    let line = MocLine::new(params, tank_pressure, flow).map_err(|e| e.to_string())?;
+    let [_, c2] = line.wave_variables();
+    let end = TlmValve::new(
+        valve,
+        lift,
+        0.0,
+        [(SiVar::Wave, c2), (SiVar::Impedance, line.impedance())],
+    )
+    .map_err(|e| e.0)?;
+    let tank = Tank::new(tank_pressure).map_err(|e| e.to_string())?;
+    let step = params.line.delay() / steps_per_delay;
+    let circuit = LineCircuit::new(tank, line, end, step).map_err(|e| e.to_string())?;
+    Ok((circuit, linear))
+}
+
+/// The linearisation of [`quarter_wave_pipe`]'s circuit alone (`valve circuit --stability
+/// --pipe`), which needs no communication step: the pipe's friction included, a valve whose
+/// shape moves its open equilibrium refused.
+pub fn quarter_wave_pipe_linear(
+    valve: &PoppetValve,
+    pipe: &PipeSpec,
+    tank_pressure: f64,
+) -> Result<QuarterWave, String> {
+    let linear = pipe_linearisation(valve, pipe, tank_pressure)?;
+    linear_equilibrium(valve, &linear, pipe.length)?;
+    Ok(linear)
+}
+
+/// Checks valve and pipe (one fluid) and linearises them about the tank pressure.
+fn pipe_linearisation(
+    valve: &PoppetValve,
+    pipe: &PipeSpec,
+    tank_pressure: f64,
+) -> Result<QuarterWave, String> {
+    valve.validate().map_err(|e| e.to_string())?;
+    pipe.validate().map_err(|e| e.to_string())?;
+    if (valve.density - pipe.density).abs() > 1e-12 * pipe.density {
+        return Err(format!(
+            "the valve's density = {} kg/m3 and the pipe's density = {} kg/m3 differ: the \
+             circuit carries one fluid",
+            valve.density, pipe.density
+        ));
+    }
+    let lossless = QuarterWave::new(
+        LinearValve::from(valve),
+        pipe.line_impedance(),
+        tank_pressure,
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(match pipe.pipe_friction(true) {
+        Some(friction) => lossless.with_friction(friction),
+        None => lossless,
+    })
+}
+
+/// The open equilibrium behind the line's mean friction drop, refused for a valve whose shape
+/// moves it (the linearisation is the thesis valve's).
+fn linear_equilibrium(
+    valve: &PoppetValve,
+    linear: &QuarterWave,
+    length: f64,
+) -> Result<Equilibrium, String> {
+    let eq = linear.operating(length);
+    if !linear_as_thesis(&valve.shape, eq.lift) {
+        return Err(format!(
+            "the valve's shape (area_coefficients, discharge_coefficients, or max_lift = {} m \
+             at or below the open lift {} m) moves its open equilibrium, which the \
+             linearisation does not include yet: start from rest",
+            valve.shape.max_lift, eq.lift
+        ));
+    }
+    Ok(eq)
+}
+
+/// Whether a valve of this shape has the thesis valve's open equilibrium and linearisation at
+/// the lift `lift` (m): f ≡ 1, a constant Cd, and no stop at or below the lift.
+fn linear_as_thesis(shape: &SiShape, lift: f64) -> bool {
+    shape.area_coefficients == [0.0; 3]
+        && shape.discharge_coefficients == [0.0; 2]
+        && shape.max_lift > lift
 }
 
 /// The split thesis system of [`circuits::thesis_split`] with communication step `step`, run
