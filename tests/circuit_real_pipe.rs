@@ -9,14 +9,15 @@
 //!   the operating point behind the mean friction drop with a small kick, within 10 % of the
 //!   rightmost root's real part at the same length (and its frequency within 5 %); for friction
 //!   none, steady and unsteady.
-//! - What the circuit refuses before any work: a step the line cannot take, a shaped valve,
-//!   two fluids.
+//! - A real valve's stop reaches the circuit's valve.
+//! - What the circuit refuses before any work: a step the line cannot take, a start at the
+//!   equilibrium of a valve whose shape moves it, two fluids.
 
 use relief_valve::components::circuit_ends::{TlmValve, quarter_wave, quarter_wave_pipe};
 use relief_valve::hydraulics::PoppetValve;
 use relief_valve::hydraulics::circuit::LineCircuit;
 use relief_valve::hydraulics::friction::FrictionModel;
-use relief_valve::hydraulics::line::LineParams;
+use relief_valve::hydraulics::line::{LineParams, Port};
 use relief_valve::hydraulics::moc_line::MocLine;
 use relief_valve::hydraulics::pipe_file::{CavitationModel, PipeSpec};
 use relief_valve::hydraulics::stability::{QuarterWave, Root};
@@ -72,8 +73,14 @@ fn a_lossless_pipe_runs_as_the_lossless_line() {
         for _ in 0..2000 {
             pipe_run.step().unwrap();
             line_run.step().unwrap();
-            let (a, b) = (pipe_run.ports()[1], line_run.ports()[1]);
-            let (x, y) = (pipe_run.downstream.lift(), line_run.downstream.lift());
+            // The built-in circuit is the QuarterWave system's native run: the valve's outputs.
+            let value = |name| line_run.value("valve", name).unwrap();
+            let a = pipe_run.ports()[1];
+            let b = Port {
+                pressure: value("mean_pressure"),
+                flow: -value("mean_flow"),
+            };
+            let (x, y) = (pipe_run.downstream.lift(), value("lift"));
             worst = worst
                 .max((a.pressure - b.pressure).abs() / TANK)
                 .max((a.flow - b.flow).abs() / 1e-3)
@@ -241,9 +248,12 @@ fn growth_rates_with_friction_match_the_linear_analysis() {
                 rightmost.rate, windows[0], windows[1], windows[2]
             );
             if friction == FrictionModel::Unsteady {
-                // A finding, not checked: the unsteady line's return keeps slowing (Zielke's
-                // laminar weighting holds memory terms of seconds, d²/(4ν·26.4) = 3.8 s here,
-                // whose slow real roots lie near the origin; see the report of issue 17).
+                // A finding, not checked: the unsteady line's return keeps slowing. Its
+                // linearisation has a ladder of slow real roots from the exponential terms of
+                // Zielke's weighting (memory times up to d²/(4ν·26.4) = 3.8 s here): seeded along
+                // the real axis, roots_near finds -5.9, -9.4, -11.4, -15.7, -24.8 /s at 0.8·L_c,
+                // none of them seen by its default seeds; the simulated return slows from
+                // -26 /s (0.1 s) to -1.2 /s (1.1–1.5 s), at a lift deviation of 1e-12 m.
                 continue;
             }
             for rate in windows {
@@ -280,10 +290,19 @@ fn what_the_circuit_cannot_run_is_refused_before_any_work() {
     );
     let e = refused(&valve, &pipe, 8.0);
     assert!(e.contains("reaches = 16"), "{e}");
-    let mut shaped = valve;
-    shaped.shape.max_lift = 2e-3;
-    let e = refused(&shaped, &pipe, 16.0);
-    assert!(e.contains("max_lift"), "{e}");
+    // A shape that moves the open equilibrium (x* = 0.76 mm here) cannot start there; from
+    // rest it runs.
+    let mut stopped = valve;
+    stopped.shape.max_lift = 5e-4;
+    let e = refused(&stopped, &pipe, 16.0);
+    assert!(e.contains("max_lift = 0.0005 m"), "{e}");
+    let mut flow_force = valve;
+    flow_force.shape.area_coefficients = [0.3, 0.0, 0.0];
+    flow_force.shape.max_lift = 2e-3;
+    refused(&flow_force, &pipe, 16.0);
+    for v in [stopped, flow_force] {
+        quarter_wave_pipe(&v, &pipe, TANK, 16.0, None).unwrap();
+    }
     let e = refused(
         &valve,
         &PipeSpec {
@@ -295,4 +314,28 @@ fn what_the_circuit_cannot_run_is_refused_before_any_work() {
     assert!(e.contains("998.2 kg/m3") && e.contains("1000 kg/m3"), "{e}");
     let e = refused(&valve, &PipeSpec { reaches: 0, ..pipe }, 16.0);
     assert!(e.contains("reaches = 0"), "{e}");
+}
+
+#[test]
+fn the_valves_stop_reaches_the_circuit() {
+    // Above L_c the flutter grows to the size of the open lift x*; a stop at 1.2·x* holds it.
+    let (_, linear) = circuit(&steel(), 16.0, 0.0);
+    let critical = linear.critical(0.05, 100.0).unwrap();
+    let pipe = steel().with_length(1.5 * critical.length);
+    let x_star = linear.operating(pipe.length).lift;
+    let highest = |valve: &PoppetValve| {
+        let (mut c, _) = quarter_wave_pipe(valve, &pipe, TANK, 16.0, Some(1e-3)).unwrap();
+        let mut high = 0.0f64;
+        c.run_until(0.4, |c| high = high.max(c.downstream.lift()))
+            .unwrap();
+        high
+    };
+    let free = highest(&PoppetValve::EXAMPLE);
+    let mut stopped = PoppetValve::EXAMPLE;
+    stopped.shape.max_lift = 1.2 * x_star;
+    let held = highest(&stopped);
+    println!("x* = {x_star:e} m; highest lift free {free:e} m, with the stop {held:e} m");
+    assert!(free > 1.5 * x_star, "{free} vs {x_star}");
+    assert!(held <= stopped.shape.max_lift * (1.0 + 1e-12), "{held}");
+    assert!(held > 0.99 * stopped.shape.max_lift, "{held}");
 }

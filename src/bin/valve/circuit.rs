@@ -1,8 +1,14 @@
-//! `valve circuit`: the quarter-wave circuit (tank → lossless line → TLM valve) run natively with
-//! a co-simulation master's exchange, as CSV and an SVG of pressure and lift; `--stability`
+//! `valve circuit`: the quarter-wave circuit (tank → line → TLM valve) run natively with a
+//! co-simulation master's exchange, as CSV and an SVG of pressure and lift; `--stability`
 //! prints the linearised critical length and frequencies instead (lossless, and with the line's
-//! friction of `--friction`); `--thesis-split` runs the
-//! split thesis system (pump → volume → pressure-driven valve) the same way.
+//! friction of `--friction`, or the `--pipe` file's own); `--thesis-split` runs the split thesis
+//! system (pump → volume → pressure-driven valve) the same way. The line is the built-in
+//! lossless 20 mm water pipe, or with `--pipe PIPE.toml` the user's pipe by the method of
+//! characteristics; the valve the worked example of hydraulics.md §2, or `--params VALVE.toml`.
+//! `--system` runs one of the other system files' systems, sampled as the SSP runner samples it.
+//! The built-in circuits are their systems' one description (`components::circuits`), run in
+//! process by `NativeRun`; the `--params`/`--pipe` circuit couples the valve FMU to the library's
+//! pipe natively (`circuit_ends::quarter_wave_pipe`).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -10,10 +16,14 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use relief_valve::analysis::plot::{Panel, Series, Style, render_svg};
 use relief_valve::components::circuit_ends::{
-    THESIS_SPLIT_STEP, TlmValve, ValveEnd, quarter_wave, quarter_wave_pipe, thesis_split,
+    THESIS_SPLIT_STEP, TlmValve, quarter_wave, quarter_wave_pipe, quarter_wave_pipe_linear,
+    thesis_split,
 };
+use relief_valve::components::circuits::{self, WaterHammerCase};
 use relief_valve::components::relief_valve_port::{PortFmu, PressureDriven, Tlm};
 use relief_valve::components::si_variables::SiVar;
+use relief_valve::components::system::SystemError;
+use relief_valve::components::system_run::NativeRun;
 use relief_valve::fmi::model_interface::FmiModel;
 use relief_valve::fmi::variables::{VarType, Variable};
 use relief_valve::hydraulics::PoppetValve;
@@ -43,7 +53,9 @@ pub struct CircuitArgs {
     pub tank_pressure: Option<f64>,
     /// The valve from an SI valve file (TOML, or JSON when the name ends in .json; the keys of
     /// examples/valve-si.toml) instead of the built-in worked example; its volume and pump flow
-    /// play no part here.
+    /// play no part here. A real valve's shape (hydraulics.md §6) runs too; one that moves the
+    /// open equilibrium (f(x), Cd(x), a stop at or below the open lift) only --from-rest, as
+    /// the linearisation is the thesis valve's.
     #[arg(long, value_name = "VALVE.toml")]
     pub params: Option<PathBuf>,
     /// The line from a pipe file (TOML, or JSON when the name ends in .json; the keys of
@@ -98,6 +110,21 @@ pub struct CircuitArgs {
     /// The communication step of --thesis-split (s).
     #[arg(value_parser = crate::common::number, allow_negative_numbers = true, long, default_value_t = THESIS_SPLIT_STEP, requires = "thesis_split")]
     pub step: f64,
+    /// Run the system of another system file instead, to --t-end, at its own step, and write
+    /// what `fmu-build/ssp_run.py` writes for it (time and component.connector for every
+    /// connector, after each step): water-hammer (WaterHammer.ssp: tank → pipe with steady
+    /// friction → valve closing) or quarter-wave-real-pipe (QuarterWaveRealPipe.ssp: the
+    /// quarter-wave circuit on a pipe with unsteady friction, 16 reaches, cavitation on).
+    #[arg(long, value_enum, conflicts_with_all = ["length", "tank_pressure", "steps_per_delay",
+        "kick", "from_rest", "svg", "stability", "thesis_split", "params", "pipe"])]
+    pub system: Option<SystemFile>,
+}
+
+/// The systems of `--system`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SystemFile {
+    WaterHammer,
+    QuarterWaveRealPipe,
 }
 
 /// The friction models of `--friction`.
@@ -260,6 +287,9 @@ pub fn run(args: &CircuitArgs) -> CliResult {
     if args.thesis_split {
         return run_thesis_split(args);
     }
+    if let Some(system) = args.system {
+        return run_system(system, args);
+    }
     if args.steps_per_delay > MAX_ROWS {
         return Err(CliError(format!(
             "--steps-per-delay {} is more than {}",
@@ -270,7 +300,7 @@ pub fn run(args: &CircuitArgs) -> CliResult {
     let parts = parts(args)?;
     let kick = (!args.from_rest).then_some(args.kick);
     if args.params.is_none() && args.pipe.is_none() {
-        let (circuit, linear) = quarter_wave(
+        let (run, linear) = quarter_wave(
             parts.length,
             parts.tank_pressure,
             args.steps_per_delay,
@@ -279,10 +309,10 @@ pub fn run(args: &CircuitArgs) -> CliResult {
         .map_err(CliError)?;
         if args.stability {
             let friction = with_friction(&linear, args)?;
-            let wave_speed = circuit.line.params().wave_speed;
+            let wave_speed = LineParams::DEFAULT.wave_speed;
             return print_stability(&linear, friction.as_ref(), &parts, wave_speed);
         }
-        return simulate(circuit, args, &parts);
+        return simulate_run(run, args, &parts);
     }
     // The built-in line as a pipe: lossless, one reach (the lossless line to rounding,
     // tests/circuit_real_pipe.rs).
@@ -302,36 +332,10 @@ pub fn run(args: &CircuitArgs) -> CliResult {
         young_modulus: None,
         wall_thickness: None,
     });
-    pipe.check_steps_per_delay(args.steps_per_delay)
-        .map_err(|e| {
-            CliError(format!(
-                "--steps-per-delay {}: {e}",
-                readable(args.steps_per_delay)
-            ))
-        })?;
-    if !args.stability {
-        let step = pipe.line_params().delay() / args.steps_per_delay;
-        check_rows(args.t_end, step, "--length, --steps-per-delay")?;
-        let updates = (args.t_end / step).ceil() * pipe.reaches as f64;
-        if updates > MAX_REACH_UPDATES {
-            return Err(CliError(format!(
-                "--t-end {} over {} reaches is {} reach updates, more than {}",
-                readable(args.t_end),
-                pipe.reaches,
-                readable(updates),
-                readable(MAX_REACH_UPDATES)
-            )));
-        }
-    }
-    let (circuit, linear) = quarter_wave_pipe(
-        &parts.valve,
-        &pipe,
-        parts.tank_pressure,
-        args.steps_per_delay,
-        kick,
-    )
-    .map_err(CliError)?;
     if args.stability {
+        // The linearisation alone: the step plays no part.
+        let linear =
+            quarter_wave_pipe_linear(&parts.valve, &pipe, parts.tank_pressure).map_err(CliError)?;
         let lossless = QuarterWave {
             pipe: None,
             ..linear
@@ -339,6 +343,33 @@ pub fn run(args: &CircuitArgs) -> CliResult {
         let friction = linear.pipe.is_some().then_some(linear);
         return print_stability(&lossless, friction.as_ref(), &parts, pipe.wave_speed());
     }
+    pipe.check_steps_per_delay(args.steps_per_delay)
+        .map_err(|e| {
+            CliError(format!(
+                "--steps-per-delay {}: {e}",
+                readable(args.steps_per_delay)
+            ))
+        })?;
+    let step = pipe.line_params().delay() / args.steps_per_delay;
+    check_rows(args.t_end, step, "--length, --steps-per-delay")?;
+    let updates = (args.t_end / step).ceil() * pipe.reaches as f64;
+    if updates > MAX_REACH_UPDATES {
+        return Err(CliError(format!(
+            "--t-end {} over {} reaches is {} reach updates, more than {}",
+            readable(args.t_end),
+            pipe.reaches,
+            readable(updates),
+            readable(MAX_REACH_UPDATES)
+        )));
+    }
+    let (circuit, _) = quarter_wave_pipe(
+        &parts.valve,
+        &pipe,
+        parts.tank_pressure,
+        args.steps_per_delay,
+        kick,
+    )
+    .map_err(CliError)?;
     simulate(circuit, args, &parts)
 }
 
@@ -402,10 +433,49 @@ fn simulate<L: TlmLine>(
                     -valve.flow,
                     c.downstream.lift(),
                 ],
-                event_values(&c.downstream),
+                event_values(&c.downstream.fmu),
             ));
         })
         .map_err(|e| CliError(e.to_string()))?;
+    let impacts = f64::from(circuit.downstream.impacts());
+    write_quarter_wave(&rows, impacts, args, parts)
+}
+
+/// The quarter-wave system's native run, sampled at every communication point, to the CSV (and
+/// SVG) of the flags.
+fn simulate_run(mut run: NativeRun, args: &CircuitArgs, parts: &Parts) -> CliResult {
+    check_rows(args.t_end, run.step_size(), "--length, --steps-per-delay")?;
+    let mut rows = Vec::new();
+    let probes = [
+        ("tank", "q"),
+        ("valve", "mean_pressure"),
+        ("valve", "mean_flow"),
+        ("valve", "lift"),
+    ]
+    .map(|(part, var)| run.probe(part, var));
+    let probes = probes
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| CliError(e.0))?;
+    run.run_until(args.t_end, |c| {
+        let mut row = [c.time(), 0.0, 0.0, 0.0, 0.0];
+        for (slot, probe) in row[1..].iter_mut().zip(&probes) {
+            *slot = c.read(*probe)?;
+        }
+        rows.push((row, valve_events::<PortFmu<Tlm>>(c, "valve")));
+        Ok(())
+    })
+    .map_err(|e| CliError(e.0))?;
+    write_quarter_wave(&rows, impacts(&run)?, args, parts)
+}
+
+/// The samples of a quarter-wave run as CSV (and SVG), and what was written.
+fn write_quarter_wave(
+    rows: &[Row<5>],
+    impacts: f64,
+    args: &CircuitArgs,
+    parts: &Parts,
+) -> CliResult {
     let svg = match &args.svg {
         Some(path) => {
             let series = |i: usize, scale: f64| -> Vec<(f64, f64)> {
@@ -435,16 +505,82 @@ fn simulate<L: TlmLine>(
     write_rows::<PortFmu<Tlm>, 5>(
         &args.output,
         ["time", "tank_flow", "valve_pressure", "valve_flow", "lift"],
-        &rows,
+        rows,
     )?;
     if let Some(out) = svg {
         out.finish()?;
     }
     crate::common::println(format!(
-        "{} samples to {}; {} impacts",
+        "{} samples to {}; {impacts} impacts",
         rows.len(),
         args.output.display(),
-        circuit.downstream.impacts()
+    ))?;
+    Ok(())
+}
+
+/// The valve's impacts so far.
+fn impacts(run: &NativeRun) -> CliResult<f64> {
+    run.value("valve", "impact_count")
+        .map_err(|e| CliError(e.0))
+}
+
+/// `--system`: the system of a system file, sampled after every step as the SSP runner does.
+fn run_system(choice: SystemFile, args: &CircuitArgs) -> CliResult {
+    let system = match choice {
+        SystemFile::WaterHammer => circuits::water_hammer(&WaterHammerCase::FILE),
+        SystemFile::QuarterWaveRealPipe => {
+            circuits::quarter_wave_real_pipe(FrictionModel::Unsteady)
+        }
+    }
+    .map_err(|e| CliError(e.0))?;
+    check_rows(args.t_end, system.step, "--system")?;
+    let mut run = NativeRun::new(&system).map_err(|e| CliError(e.0))?;
+    let mut columns = Vec::new();
+    let mut header = vec!["time".to_string()];
+    for part in &system.parts {
+        for name in &part.connectors {
+            columns.push(run.probe(part.name, name).map_err(|e| CliError(e.0))?);
+            header.push(format!("{}.{name}", part.name));
+        }
+    }
+    let integer: Vec<bool> = system
+        .parts
+        .iter()
+        .flat_map(|p| p.connectors.iter().map(move |c| (p, c)))
+        .map(|(p, c)| p.row(c).map(|(_, r)| r.ty != VarType::Real))
+        .collect::<Result<_, _>>()
+        .map_err(|e: SystemError| CliError(e.0))?;
+    let mut rows: Vec<String> = Vec::new();
+    run.run_until(args.t_end, |r| {
+        if r.time() == 0.0 {
+            return Ok(()); // the runner's first row is after the first step
+        }
+        let mut fields = vec![format!("{:e}", r.time())];
+        for (probe, integer) in columns.iter().zip(&integer) {
+            let v = r.read(*probe)?;
+            fields.push(if *integer {
+                format!("{}", v as i64)
+            } else {
+                format!("{v:e}")
+            });
+        }
+        rows.push(fields.join(","));
+        Ok(())
+    })
+    .map_err(|e| CliError(e.0))?;
+    let mut out = OutputFile::create(&args.output)?;
+    let head = writeln!(out.writer(), "{}", header.join(","));
+    head.map_err(|e| out.failed(e))?;
+    for row in &rows {
+        let line = writeln!(out.writer(), "{row}");
+        line.map_err(|e| out.failed(e))?;
+    }
+    out.finish()?;
+    crate::common::println(format!(
+        "{} samples of {} to {}",
+        rows.len(),
+        system.name,
+        args.output.display()
     ))?;
     Ok(())
 }
@@ -461,15 +597,22 @@ fn run_thesis_split(args: &CircuitArgs) -> CliResult {
     check_rows(args.t_end, args.step, "--step")?;
     let mut circuit = thesis_split(args.step).map_err(CliError)?;
     let mut rows = Vec::new();
+    let probes = [("volume", "p"), ("valve", "valve_flow"), ("valve", "lift")]
+        .map(|(part, var)| circuit.probe(part, var));
+    let probes = probes
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| CliError(e.0))?;
     circuit
         .run_until(args.t_end, |c| {
-            let (pressure, flow) = c.outputs();
-            rows.push((
-                [c.time(), pressure, flow, c.valve.lift()],
-                event_values(&c.valve),
-            ));
+            let mut row = [c.time(), 0.0, 0.0, 0.0];
+            for (slot, probe) in row[1..].iter_mut().zip(&probes) {
+                *slot = c.read(*probe)?;
+            }
+            rows.push((row, valve_events::<PortFmu<PressureDriven>>(c, "valve")));
+            Ok(())
         })
-        .map_err(|e| CliError(e.to_string()))?;
+        .map_err(|e| CliError(e.0))?;
     write_rows::<PortFmu<PressureDriven>, 4>(
         &args.output,
         ["time", "volume_pressure", "valve_flow", "lift"],
@@ -479,7 +622,7 @@ fn run_thesis_split(args: &CircuitArgs) -> CliResult {
         "{} samples to {}; {} impacts",
         rows.len(),
         args.output.display(),
-        circuit.valve.impacts()
+        impacts(&circuit)?
     ))?;
     Ok(())
 }
@@ -528,15 +671,26 @@ fn event_columns<M: FmiModel<Key = SiVar>>() -> Vec<&'static Variable<SiVar>> {
 }
 
 /// Those outputs of the valve now, as CSV fields (integers as integers, times exactly).
-fn event_values<M: FmiModel<Key = SiVar>>(valve: &ValveEnd<M>) -> CliResult<Vec<String>> {
+fn event_values<M: FmiModel<Key = SiVar>>(valve: &M) -> CliResult<Vec<String>> {
     event_columns::<M>()
         .iter()
         .map(|v| match v.ty {
-            VarType::Real => valve.fmu.get_real(v.key).map(|x| format!("{x:e}")),
+            VarType::Real => valve.get_real(v.key).map(|x| format!("{x:e}")),
             VarType::Integer | VarType::Enumeration => {
-                valve.fmu.get_integer(v.key).map(|n| n.to_string())
+                valve.get_integer(v.key).map(|n| n.to_string())
             }
         })
         .collect::<Result<_, _>>()
         .map_err(|e| CliError(e.0))
+}
+
+/// The event values of the valve `part` (an `M`) of a native run.
+fn valve_events<M: FmiModel<Key = SiVar>>(run: &NativeRun, part: &str) -> CliResult<Vec<String>> {
+    let valve = run.model::<M>(part).ok_or_else(|| {
+        CliError(format!(
+            "{part} is no {}",
+            M::description().model_identifier
+        ))
+    })?;
+    event_values(valve)
 }
