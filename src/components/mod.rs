@@ -25,6 +25,7 @@
 //!    survives random calls without panic or leak) and `fmi_si` (every adapter restores its
 //!    serialized FMU state bit for bit) cover it from then on.
 
+pub mod cavitation_rows;
 pub mod circuit_ends;
 pub mod prescribed_flow;
 pub mod pumped_volume;

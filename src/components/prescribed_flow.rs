@@ -7,10 +7,11 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::cavitation_rows::{CavitationKeys, cavity_row, outlet_row, switch_row, vapour_row};
 use super::units::PIPE_UNITS as UNITS;
 use super::units::{
     CAVITATION, Domain, FLOW_SCHEDULE, check, enumeration_parameter, impedance_input, item_of,
-    name_of, not_integer, not_settable, refuse_combination, si, wave_input,
+    name_of, not_integer, not_settable, si, wave_input,
 };
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::model_interface::{FmiModel, Kind, ModelError, StepOutcome};
@@ -38,7 +39,11 @@ pub enum Var {
     OutletPressure,
 }
 
-const CAV: Cavitation = Cavitation::DEFAULT;
+const CAVITATION_KEYS: CavitationKeys<Var> = CavitationKeys {
+    switch: Var::CavitationSwitch,
+    vapour: Var::VapourPressure,
+    outlet: Var::OutletPressure,
+};
 
 pub const VARIABLES: &[Variable<Var>] = &[
     time(Var::Time, 0),
@@ -64,15 +69,10 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "m3/s",
     ),
-    si(
-        output(
-            Var::CavityVolume,
-            "cavity_volume",
-            5,
-            &[],
-            "vapour cavity at this end after the last step",
-        ),
-        "m3",
+    cavity_row(
+        Var::CavityVolume,
+        5,
+        "vapour cavity at this end after the last step",
     ),
     si(
         output(
@@ -132,34 +132,13 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "s",
     ),
-    enumeration_parameter(
+    switch_row(
         Var::CavitationSwitch,
-        "cavitation",
         12,
-        CAVITATION.name,
-        0,
         "column separation at this end: off, or on (pressure floored at vapour_pressure - outlet_pressure)",
     ),
-    si(
-        parameter(
-            Var::VapourPressure,
-            "vapour_pressure",
-            13,
-            CAV.vapour_pressure,
-            "vapour pressure of the liquid, absolute (>= 0, < outlet_pressure)",
-        ),
-        "Pa",
-    ),
-    si(
-        parameter(
-            Var::OutletPressure,
-            "outlet_pressure",
-            14,
-            CAV.outlet_pressure,
-            "absolute pressure that the gauge pressures count from (> vapour_pressure)",
-        ),
-        "Pa",
-    ),
+    vapour_row(Var::VapourPressure, 13),
+    outlet_row(Var::OutletPressure, 14),
 ];
 
 pub const DESCRIPTION: Description = Description {
@@ -243,36 +222,6 @@ impl PrescribedFlowFmu {
             None => self.fresh_end(0.0)?.port(self.c, self.zc),
         })
     }
-
-    fn check_combination(&self, key: Var, value: f64) -> Result<(), ModelError> {
-        let (rule, other, other_value, ok) = match key {
-            Var::VapourPressure => (
-                "vapour_pressure < outlet_pressure",
-                Var::OutletPressure,
-                self.cavitation.outlet_pressure,
-                value < self.cavitation.outlet_pressure,
-            ),
-            Var::OutletPressure => (
-                "outlet_pressure > vapour_pressure",
-                Var::VapourPressure,
-                self.cavitation.vapour_pressure,
-                value > self.cavitation.vapour_pressure,
-            ),
-            _ => return Ok(()),
-        };
-        if ok {
-            Ok(())
-        } else {
-            Err(refuse_combination(
-                VARIABLES,
-                key,
-                value,
-                rule,
-                other,
-                other_value,
-            ))
-        }
-    }
 }
 
 impl FmiModel for PrescribedFlowFmu {
@@ -296,11 +245,7 @@ impl FmiModel for PrescribedFlowFmu {
             final_flow: start(Var::FinalFlow),
             start_time: start(Var::StartTime),
             duration: start(Var::Duration),
-            cavitation: Cavitation {
-                enabled: start(Var::CavitationSwitch) == 1.0,
-                vapour_pressure: start(Var::VapourPressure),
-                outlet_pressure: start(Var::OutletPressure),
-            },
+            cavitation: CAVITATION_KEYS.start(VARIABLES),
             c: start(Var::C),
             zc: start(Var::Zc),
             end: None,
@@ -309,6 +254,9 @@ impl FmiModel for PrescribedFlowFmu {
     }
 
     fn get_real(&self, key: Var) -> Result<f64, ModelError> {
+        if let Some(value) = CAVITATION_KEYS.get_real(&self.cavitation, key) {
+            return Ok(value);
+        }
         Ok(match key {
             Var::C => self.c,
             Var::Zc => self.zc,
@@ -320,9 +268,11 @@ impl FmiModel for PrescribedFlowFmu {
             Var::FinalFlow => self.final_flow,
             Var::StartTime => self.start_time,
             Var::Duration => self.duration,
-            Var::VapourPressure => self.cavitation.vapour_pressure,
-            Var::OutletPressure => self.cavitation.outlet_pressure,
-            Var::Time | Var::Schedule | Var::CavitationSwitch => {
+            Var::Time
+            | Var::Schedule
+            | Var::CavitationSwitch
+            | Var::VapourPressure
+            | Var::OutletPressure => {
                 return Err(ModelError(format!(
                     "{} is not a Real variable",
                     name_of(VARIABLES, key)
@@ -338,20 +288,23 @@ impl FmiModel for PrescribedFlowFmu {
                 Schedule::Ramp => 1,
                 Schedule::Closure => 2,
             }),
-            Var::CavitationSwitch => Ok(i32::from(self.cavitation.enabled)),
-            _ => Err(not_integer(VARIABLES, key)),
+            _ => CAVITATION_KEYS
+                .get_integer(&self.cavitation, key)
+                .ok_or_else(|| not_integer(VARIABLES, key)),
         }
     }
 
     fn set_real(&mut self, key: Var, value: f64) -> Result<(), ModelError> {
+        if let Some(done) = CAVITATION_KEYS.set_real(VARIABLES, &mut self.cavitation, key, value) {
+            return done;
+        }
         let domain = match key {
             Var::C | Var::InitialFlow | Var::FinalFlow | Var::StartTime => Domain::Finite,
-            Var::Zc | Var::OutletPressure => Domain::Positive,
-            Var::Duration | Var::VapourPressure => Domain::NonNegative,
+            Var::Zc => Domain::Positive,
+            Var::Duration => Domain::NonNegative,
             _ => return Err(not_settable(VARIABLES, key)),
         };
         check(VARIABLES, key, value, domain)?;
-        self.check_combination(key, value)?;
         match key {
             Var::C => self.c = value,
             Var::Zc => self.zc = value,
@@ -359,14 +312,16 @@ impl FmiModel for PrescribedFlowFmu {
             Var::FinalFlow => self.final_flow = value,
             Var::StartTime => self.start_time = value,
             Var::Duration => self.duration = value,
-            Var::VapourPressure => self.cavitation.vapour_pressure = value,
-            Var::OutletPressure => self.cavitation.outlet_pressure = value,
             _ => return Err(not_settable(VARIABLES, key)),
         }
         Ok(())
     }
 
     fn set_integer(&mut self, key: Var, value: i32) -> Result<(), ModelError> {
+        if let Some(done) = CAVITATION_KEYS.set_integer(VARIABLES, &mut self.cavitation, key, value)
+        {
+            return done;
+        }
         let name = name_of(VARIABLES, key);
         match key {
             Var::Schedule => {
@@ -376,10 +331,6 @@ impl FmiModel for PrescribedFlowFmu {
                     2 => Schedule::Closure,
                     _ => Schedule::Constant,
                 };
-            }
-            Var::CavitationSwitch => {
-                item_of(&CAVITATION, name, value)?;
-                self.cavitation.enabled = value == 1;
             }
             _ => return Err(not_settable(VARIABLES, key)),
         }

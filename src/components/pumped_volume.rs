@@ -7,13 +7,15 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::cavitation_rows::{CavitationKeys, cavity_row, outlet_row, switch_row, vapour_row};
 use super::units::SI_UNITS as UNITS;
 use super::units::{
-    Domain, check, impedance_input, name_of, not_integer, not_settable, si, wave_input,
+    CAVITATION, Domain, check, impedance_input, name_of, not_integer, not_settable, si, wave_input,
 };
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::model_interface::{FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Variable, input, output, parameter, time};
+use crate::hydraulics::cavitation::Cavitation;
 use crate::hydraulics::line::{LineParams, Port, TlmEnd};
 use crate::hydraulics::volume::{PumpedVolume, VolumeParams};
 
@@ -32,6 +34,10 @@ pub enum Var {
     Pressure,
     StoredVolume,
     Pumped,
+    CavitationSwitch,
+    VapourPressure,
+    OutletPressure,
+    CavityVolume,
 }
 
 const V: VolumeParams = VolumeParams::DEFAULT;
@@ -76,7 +82,7 @@ const STORED_ROW: Variable<Var> = si(
         "stored_volume",
         20,
         &[],
-        "fluid stored by compression (V/E)*p",
+        "fluid stored by compression (V/E)*p, less the vapour cavity",
     ),
     "m3",
 );
@@ -90,6 +96,25 @@ const PUMPED_ROW: Variable<Var> = si(
     ),
     "m3",
 );
+
+// Column separation in the volume (DVCM, hydraulics.md §7), as the line FMU has it.
+const CAVITATION_ROW: Variable<Var> = switch_row(
+    Var::CavitationSwitch,
+    30,
+    "column separation in the volume: off, or on (pressure floored at vapour_pressure - outlet_pressure, a vapour cavity taking up the flow)",
+);
+const VAPOUR_ROW: Variable<Var> = vapour_row(Var::VapourPressure, 31);
+const OUTLET_ROW: Variable<Var> = outlet_row(Var::OutletPressure, 32);
+const CAVITY_ROW: Variable<Var> = cavity_row(
+    Var::CavityVolume,
+    33,
+    "vapour cavity in the volume after the last step",
+);
+const CAVITATION_KEYS: CavitationKeys<Var> = CavitationKeys {
+    switch: Var::CavitationSwitch,
+    vapour: Var::VapourPressure,
+    outlet: Var::OutletPressure,
+};
 
 /// `PumpedVolume`: the flow-port form.
 pub const FLOW_VARIABLES: &[Variable<Var>] = &[
@@ -114,6 +139,10 @@ pub const FLOW_VARIABLES: &[Variable<Var>] = &[
     ),
     STORED_ROW,
     PUMPED_ROW,
+    CAVITATION_ROW,
+    VAPOUR_ROW,
+    OUTLET_ROW,
+    CAVITY_ROW,
 ];
 
 /// `PumpedVolumeTlm`: the line-end form.
@@ -157,6 +186,10 @@ pub const TLM_VARIABLES: &[Variable<Var>] = &[
     ),
     STORED_ROW,
     PUMPED_ROW,
+    CAVITATION_ROW,
+    VAPOUR_ROW,
+    OUTLET_ROW,
+    CAVITY_ROW,
 ];
 
 const CAPABILITIES: Capabilities = Capabilities {
@@ -181,7 +214,7 @@ pub const FLOW_DESCRIPTION: Description = Description {
     capabilities: CAPABILITIES,
     default_experiment: EXPERIMENT,
     units: UNITS,
-    enumerations: &[],
+    enumerations: &[CAVITATION],
 };
 
 pub const TLM_DESCRIPTION: Description = Description {
@@ -191,7 +224,7 @@ pub const TLM_DESCRIPTION: Description = Description {
     capabilities: CAPABILITIES,
     default_experiment: EXPERIMENT,
     units: UNITS,
-    enumerations: &[],
+    enumerations: &[CAVITATION],
 };
 
 /// The port form of an instance.
@@ -207,6 +240,7 @@ struct VolumeFmu {
     params: VolumeParams,
     initial_pressure: f64,
     pump_flow: f64,
+    cavitation: Cavitation,
     outflow: f64,
     c: f64,
     zc: f64,
@@ -243,6 +277,7 @@ impl VolumeFmu {
             },
             initial_pressure: start(Var::InitialPressure),
             pump_flow: start(Var::PumpFlow),
+            cavitation: CAVITATION_KEYS.start(vars),
             outflow: if form == Form::Flow {
                 start(Var::Outflow)
             } else {
@@ -263,15 +298,19 @@ impl VolumeFmu {
     fn volume(&self) -> Result<PumpedVolume, ModelError> {
         match self.volume {
             Some(v) => Ok(v),
-            None => Ok(PumpedVolume::new(
+            None => Ok(PumpedVolume::with_cavitation(
                 self.params,
                 self.initial_pressure,
                 self.pump_flow,
+                self.cavitation,
             )?),
         }
     }
 
     fn get_real(&self, form: Form, key: Var) -> Result<f64, ModelError> {
+        if let Some(value) = CAVITATION_KEYS.get_real(&self.cavitation, key) {
+            return Ok(value);
+        }
         Ok(match (form, key) {
             (_, Var::Volume) => self.params.volume,
             (_, Var::BulkModulus) => self.params.bulk_modulus,
@@ -285,6 +324,7 @@ impl VolumeFmu {
             (_, Var::Pressure) => self.volume()?.pressure(),
             (_, Var::StoredVolume) => self.volume()?.stored_volume(),
             (_, Var::Pumped) => self.volume()?.pumped(),
+            (_, Var::CavityVolume) => self.volume()?.cavity(),
             _ => {
                 return Err(ModelError(format!(
                     "{} is not read through getReal",
@@ -302,6 +342,10 @@ impl VolumeFmu {
     }
 
     fn set_real(&mut self, form: Form, key: Var, value: f64) -> Result<(), ModelError> {
+        if let Some(done) = CAVITATION_KEYS.set_real(table(form), &mut self.cavitation, key, value)
+        {
+            return done;
+        }
         let Some(domain) = domain(form, key) else {
             return Err(not_settable(table(form), key));
         };
@@ -325,10 +369,11 @@ impl VolumeFmu {
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {
-        self.volume = Some(PumpedVolume::new(
+        self.volume = Some(PumpedVolume::with_cavitation(
             self.params,
             self.initial_pressure,
             self.pump_flow,
+            self.cavitation,
         )?);
         self.last = None;
         Ok(())
@@ -374,13 +419,17 @@ macro_rules! volume_fmu {
                 self.0.get_real($form, key)
             }
             fn get_integer(&self, key: Var) -> Result<i32, ModelError> {
-                Err(not_integer($vars, key))
+                CAVITATION_KEYS
+                    .get_integer(&self.0.cavitation, key)
+                    .ok_or_else(|| not_integer($vars, key))
             }
             fn set_real(&mut self, key: Var, value: f64) -> Result<(), ModelError> {
                 self.0.set_real($form, key, value)
             }
-            fn set_integer(&mut self, key: Var, _value: i32) -> Result<(), ModelError> {
-                Err(not_settable($vars, key))
+            fn set_integer(&mut self, key: Var, value: i32) -> Result<(), ModelError> {
+                CAVITATION_KEYS
+                    .set_integer($vars, &mut self.0.cavitation, key, value)
+                    .unwrap_or_else(|| Err(not_settable($vars, key)))
             }
             fn initialize(&mut self, _time: f64) -> Result<(), ModelError> {
                 self.0.initialize()

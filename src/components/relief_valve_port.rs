@@ -13,12 +13,14 @@ use std::marker::PhantomData;
 
 use serde::{Deserialize, Serialize};
 
+use super::cavitation_rows::{CavitationKeys, cavity_row, outlet_row, switch_row, vapour_row};
 use super::relief_valve::sim_options;
 use super::si_variables::{self as si, SiVar};
-use super::units::{MODE, SI_UNITS, event_message, mode_value, saturating_i32};
+use super::units::{CAVITATION, MODE, SI_UNITS, event_message, mode_value, saturating_i32};
 use crate::fmi::description::{Capabilities, Description, Experiment};
 use crate::fmi::model_interface::{EventOutcome, FmiModel, Kind, ModelError, StepOutcome};
 use crate::fmi::variables::{self, Role, Variable};
+use crate::hydraulics::cavitation::{Cavitation, EndStep, end_step};
 use crate::hydraulics::si_params::{SiError, validate_impedance, validate_pressure};
 use crate::hydraulics::{Inlet, PoppetValve, PortValve, Scales, VENTED, VentingValve, scaling};
 use crate::model::{State, ValveParams};
@@ -37,7 +39,19 @@ pub trait PortForm: Clone + Send + 'static {
     fn check_input(key: SiVar, value: f64) -> Result<(), SiError>;
     /// The mean inlet pressure (Pa) over a step with these held inputs and mean valve flow.
     fn mean_pressure(inputs: &[f64; 2], mean_flow: f64) -> f64;
+    /// The wave variable and impedance `(c, Zc)` of a form at a line end, whose liquid can
+    /// cavitate at the port (the TLM valve); `None` for the pressure-driven valve.
+    fn line_end(_inputs: &[f64; 2]) -> Option<(f64, f64)> {
+        None
+    }
 }
+
+/// The keys of the TLM valve's cavitation parameters.
+const CAVITATION_KEYS: CavitationKeys<SiVar> = CavitationKeys {
+    switch: SiVar::CavitationSwitch,
+    vapour: SiVar::VapourPressure,
+    outlet: SiVar::OutletPressure,
+};
 
 /// The pressure-driven valve (hydraulics.md §3.2).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -77,7 +91,7 @@ const MEAN_FLOW: Variable<SiVar> = si::si_output(
     &[],
     "m3/s",
     "l/min",
-    "mean of valve_flow over the last communication step (valve_flow before the first)",
+    "mean of valve_flow over the last communication step (valve_flow before the first); at a TLM port with cavitation on, the mean flow out of the line: plus the vapour cavity's refilling, less its growth",
 );
 
 const COMMON_EXPERIMENT: Experiment = Experiment {
@@ -244,6 +258,19 @@ impl PortForm for Tlm {
             "bar",
             "mean port pressure over the last step, c - Zc*mean_flow (exact: c and Zc are held)",
         ),
+        // Column separation at the port (DVCM, hydraulics.md §7), as the line FMU has it.
+        switch_row(
+            SiVar::CavitationSwitch,
+            80,
+            "column separation at the valve's inlet: off (the plug feels max(p, 0), the line p = c), or on (one pressure for plug and line, floored at vapour_pressure - outlet_pressure, a vapour cavity taking up the flow)",
+        ),
+        vapour_row(SiVar::VapourPressure, 81),
+        outlet_row(SiVar::OutletPressure, 82),
+        cavity_row(
+            SiVar::CavityVolume,
+            83,
+            "vapour cavity at the valve's inlet after the last step",
+        ),
     ];
     const DESCRIPTION: Description = Description {
         model_name: "ReliefValveTLM",
@@ -252,7 +279,7 @@ impl PortForm for Tlm {
         capabilities: CS_ONLY,
         default_experiment: COMMON_EXPERIMENT,
         units: SI_UNITS,
-        enumerations: &[MODE],
+        enumerations: &[MODE, CAVITATION],
     };
     const INPUTS: [SiVar; 2] = [SiVar::Wave, SiVar::Impedance];
 
@@ -273,6 +300,10 @@ impl PortForm for Tlm {
 
     fn mean_pressure(inputs: &[f64; 2], mean_flow: f64) -> f64 {
         inputs[0] - inputs[1] * mean_flow
+    }
+
+    fn line_end(inputs: &[f64; 2]) -> Option<(f64, f64)> {
+        Some((inputs[0], inputs[1]))
     }
 }
 
@@ -330,6 +361,9 @@ pub struct PortFmu<F: PortForm> {
     vented: f64,
     /// Mean valve flow (m³/s) and inlet pressure (Pa) over the last step; `None` before it.
     means: Option<[f64; 2]>,
+    /// The vapour floor at a line end (off by default) and the cavity there (m³).
+    cavitation: Cavitation,
+    cavity: f64,
     mode: Mode,
     counts: Counts,
     last: LastEvents,
@@ -346,8 +380,50 @@ impl<F: PortForm> PortFmu<F> {
         Scales::of(&self.valve)
     }
 
+    /// `(c, Zc, floor)` of a line end with the vapour floor switched on.
+    fn floored_end(&self) -> Option<(f64, f64, f64)> {
+        if !self.cavitation.enabled {
+            return None;
+        }
+        F::line_end(&self.inputs).map(|(c, zc)| (c, zc, self.cavitation.floor()))
+    }
+
+    /// The inlet over a step of kind `step` at a floored line end, or (`None`) as it stands
+    /// between steps: at the floor while a cavity is open or `c` is below it, else the line.
+    fn floored_inlet(&self, (c, zc, floor): (f64, f64, f64), step: Option<EndStep>) -> Inlet {
+        let s = self.scales();
+        let line = |wave: f64| Inlet::FlooredLine {
+            wave: wave / s.p_ref,
+            impedance: zc * s.q_ref / s.p_ref,
+        };
+        match step {
+            Some(EndStep::Liquid { wave }) => line(wave),
+            Some(EndStep::Vapour) => Inlet::Pressure(floor / s.p_ref),
+            None if self.cavity > 0.0 || c < floor => Inlet::Pressure(floor / s.p_ref),
+            None => line(c),
+        }
+    }
+
+    /// The inlet pressure (Pa) the port shows at the scaled state `y`: the floor exactly where
+    /// it holds.
+    fn port_pressure(&self, y: &State<2>) -> f64 {
+        match self.floored_end() {
+            Some((c, _, floor)) if self.cavity > 0.0 || c < floor => floor,
+            _ => self.model().pressure(y) * self.scales().p_ref,
+        }
+    }
+
     /// The scaled valve with the current inputs.
     fn model(&self) -> PortValve {
+        let inlet = match self.floored_end() {
+            Some(end) => self.floored_inlet(end, None),
+            None => F::inlet(&self.inputs, &self.scales()),
+        };
+        self.model_with(inlet)
+    }
+
+    /// The scaled valve driven by `inlet`.
+    fn model_with(&self, inlet: Inlet) -> PortValve {
         let scales = self.scales();
         let (kappa, delta) = scaling::valve_groups(&self.valve, &scales);
         PortValve {
@@ -359,7 +435,7 @@ impl<F: PortForm> PortFmu<F> {
                 // β and q do not enter a port valve.
                 ..ValveParams::DEFAULT
             },
-            inlet: F::inlet(&self.inputs, &scales),
+            inlet,
         }
     }
 
@@ -439,6 +515,8 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
             y: [start(SiVar::Lift), start(SiVar::Velocity)],
             vented: 0.0,
             means: None,
+            cavitation: CAVITATION_KEYS.start(F::VARIABLES),
+            cavity: 0.0,
             mode: Mode::Flight,
             counts: Counts::default(),
             last: LastEvents::at(0.0),
@@ -456,8 +534,9 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
             SiVar::Lift => Some(seen.y[0]),
             SiVar::Velocity => Some(seen.y[1]),
             SiVar::ValveFlow => Some(self.model().valve_flow(&scaled) * s.q_ref),
-            SiVar::Pressure => Some(self.model().pressure(&scaled) * s.p_ref),
+            SiVar::Pressure => Some(self.port_pressure(&scaled)),
             SiVar::VentedVolume => Some(self.vented),
+            SiVar::CavityVolume if F::line_end(&self.inputs).is_some() => Some(self.cavity),
             SiVar::LastImpactTime => Some(seen.last.impact),
             SiVar::LastBypassTime => Some(seen.last.bypass),
             SiVar::LastReleaseTime => Some(seen.last.release),
@@ -467,14 +546,18 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
             }),
             SiVar::MeanPressure => Some(match self.means {
                 Some([_, pressure]) => pressure,
-                None => self.model().pressure(&self.scaled_state()) * s.p_ref,
+                None => self.port_pressure(&self.scaled_state()),
             }),
             SiVar::Rtol => Some(self.rtol),
             SiVar::Atol => Some(self.atol),
             k if k == F::INPUTS[0] => Some(self.inputs[0]),
             k if k == F::INPUTS[1] => Some(self.inputs[1]),
             _ => si::valve_parameter(&self.valve, key)
-                .or_else(|| si::calculated(&self.valve, None, key)),
+                .or_else(|| si::calculated(&self.valve, None, key))
+                .or_else(|| {
+                    F::line_end(&self.inputs)
+                        .and_then(|_| CAVITATION_KEYS.get_real(&self.cavitation, key))
+                }),
         };
         value.ok_or_else(|| {
             ModelError(format!(
@@ -491,6 +574,9 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
             SiVar::ImpactCount => saturating_i32(seen.counts.impacts),
             SiVar::BypassCount => saturating_i32(seen.counts.bypasses),
             SiVar::ReleaseCount => saturating_i32(seen.counts.releases),
+            SiVar::CavitationSwitch if F::line_end(&self.inputs).is_some() => {
+                i32::from(self.cavitation.enabled)
+            }
             _ => {
                 return Err(crate::components::units::not_integer(
                     Self::variables(),
@@ -524,6 +610,13 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
                 self.y[1] = value;
                 Ok(())
             }
+            SiVar::VapourPressure | SiVar::OutletPressure
+                if F::line_end(&self.inputs).is_some() =>
+            {
+                CAVITATION_KEYS
+                    .set_real(F::VARIABLES, &mut self.cavitation, key, value)
+                    .unwrap_or(Ok(()))
+            }
             _ if si::set_valve_parameter(&mut self.valve, key, value)? => Ok(()),
             _ => Err(crate::components::units::not_settable(
                 Self::variables(),
@@ -532,11 +625,17 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
         }
     }
 
-    fn set_integer(&mut self, key: SiVar, _value: i32) -> Result<(), ModelError> {
-        Err(crate::components::units::not_settable(
-            Self::variables(),
-            key,
-        ))
+    fn set_integer(&mut self, key: SiVar, value: i32) -> Result<(), ModelError> {
+        let cavitates = F::line_end(&self.inputs).is_some();
+        cavitates
+            .then(|| CAVITATION_KEYS.set_integer(F::VARIABLES, &mut self.cavitation, key, value))
+            .flatten()
+            .unwrap_or_else(|| {
+                Err(crate::components::units::not_settable(
+                    Self::variables(),
+                    key,
+                ))
+            })
     }
 
     fn initialize(&mut self, time: f64) -> Result<(), ModelError> {
@@ -544,6 +643,7 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
         let t_ref = self.scales().t_ref;
         self.vented = 0.0;
         self.means = None;
+        self.cavity = 0.0;
         self.last = LastEvents::at(time);
         self.left_limit = None;
         let sim = Simulator::new(
@@ -571,8 +671,17 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
     ) -> Result<StepOutcome, ModelError> {
         // Events not handled in Event Mode before the next step count as handled.
         self.left_limit = None;
-        let (model, t_ref) = (VentingValve(self.model()), self.scales().t_ref);
-        let (vented_before, before) = (self.vented, self.visible());
+        // At a floored line end, whether the liquid touches the valve over this step (a
+        // cavity then refills within it) or the port stays at the floor.
+        let end_kind = self
+            .floored_end()
+            .map(|(c, zc, floor)| (end_step(c, zc, self.cavity, floor, to - from, |w| w), c, zc));
+        let inlet = match (end_kind, self.floored_end()) {
+            (Some((step, ..)), Some(end)) => self.floored_inlet(end, Some(step)),
+            _ => F::inlet(&self.inputs, &self.scales()),
+        };
+        let (model, t_ref) = (VentingValve(self.model_with(inlet)), self.scales().t_ref);
+        let (vented_before, cavity_before, before) = (self.vented, self.cavity, self.visible());
         let Some(sim) = self.sim.as_mut() else {
             return Err(ModelError("the simulator is not initialized".into()));
         };
@@ -592,9 +701,25 @@ impl<F: PortForm> FmiModel for PortFmu<F> {
         let event_time = result?;
         // The step ended at the event instant, if it stopped early.
         let end = event_time.unwrap_or(to);
+        if let Some((step, c, zc)) = end_kind {
+            let floor = self.cavitation.floor();
+            self.cavity = match step {
+                // The liquid solution with c − Zc·V/h refills V over the whole step.
+                EndStep::Liquid { .. } if end >= to => 0.0,
+                EndStep::Liquid { .. } => cavity_before * (1.0 - (end - from) / (to - from)),
+                // At the floor the valve passes nothing: the cavity takes what leaves the port.
+                EndStep::Vapour => cavity_before + (end - from) * (floor - c) / zc,
+            };
+        }
         if end > from {
-            let flow = (self.vented - vented_before) / (end - from);
-            self.means = Some([flow, F::mean_pressure(&self.inputs, flow)]);
+            // What left the line: the valve's flow, and the cavity's refilling less its growth.
+            let grown = self.cavity - cavity_before;
+            let flow = (self.vented - vented_before - grown) / (end - from);
+            let pressure = match end_kind {
+                Some((EndStep::Vapour, ..)) => self.cavitation.floor(),
+                _ => F::mean_pressure(&self.inputs, flow),
+            };
+            self.means = Some([flow, pressure]);
         }
         if let (Some(_), Some(first)) = (event_time, events.first()) {
             // Every event of the step is at this one instant: before it, the counts and times

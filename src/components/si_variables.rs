@@ -67,6 +67,11 @@ pub enum SiVar {
     LastReleaseTime,
     ImpactIndicator,
     ReleaseIndicator,
+    // Column separation at the TLM valve's port (rows from `super::cavitation_rows`).
+    CavitationSwitch,
+    VapourPressure,
+    OutletPressure,
+    CavityVolume,
 }
 
 const EX: PoppetValve = PoppetValve::EXAMPLE;

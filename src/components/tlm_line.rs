@@ -13,6 +13,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::cavitation_rows::{CavitationKeys, cavity_row, outlet_row, switch_row, vapour_row};
 use super::units::PIPE_UNITS as UNITS;
 use super::units::{
     CAVITATION, Domain, FRICTION_MODEL, SAMPLING, check, enumeration_parameter, integer_parameter,
@@ -59,7 +60,11 @@ pub enum Var {
 
 const L: LineParams = LineParams::DEFAULT;
 const F: FrictionParams = FrictionParams::DEFAULT;
-const CAV: Cavitation = Cavitation::DEFAULT;
+const CAVITATION_KEYS: CavitationKeys<Var> = CavitationKeys {
+    switch: Var::CavitationSwitch,
+    vapour: Var::VapourPressure,
+    outlet: Var::OutletPressure,
+};
 
 /// The most reaches a line may have (the MOC line keeps two wave rings per reach).
 pub const MAX_REACHES: i32 = 100_000;
@@ -249,43 +254,17 @@ pub const VARIABLES: &[Variable<Var>] = &[
         ),
         "m",
     ),
-    enumeration_parameter(
+    switch_row(
         Var::CavitationSwitch,
-        "cavitation",
         22,
-        CAVITATION.name,
-        0,
         "column separation at the interior sections: off, or on (pressure floored at vapour_pressure - outlet_pressure)",
     ),
-    si(
-        parameter(
-            Var::VapourPressure,
-            "vapour_pressure",
-            23,
-            CAV.vapour_pressure,
-            "vapour pressure of the liquid, absolute (>= 0, < outlet_pressure)",
-        ),
-        "Pa",
-    ),
-    si(
-        parameter(
-            Var::OutletPressure,
-            "outlet_pressure",
-            24,
-            CAV.outlet_pressure,
-            "absolute pressure that the gauge pressures count from (> vapour_pressure)",
-        ),
-        "Pa",
-    ),
-    si(
-        output(
-            Var::CavityVolume,
-            "cavity_volume",
-            25,
-            &[],
-            "vapour cavities at the interior sections after the last step",
-        ),
-        "m3",
+    vapour_row(Var::VapourPressure, 23),
+    outlet_row(Var::OutletPressure, 24),
+    cavity_row(
+        Var::CavityVolume,
+        25,
+        "vapour cavities at the interior sections after the last step",
     ),
 ];
 
@@ -317,13 +296,10 @@ fn start(key: Var) -> f64 {
 /// The domain of each Real the line lets an importer set, checked when it is set.
 fn domain(key: Var) -> Option<Domain> {
     match key {
-        Var::Length
-        | Var::Diameter
-        | Var::WaveSpeed
-        | Var::Density
-        | Var::Viscosity
-        | Var::OutletPressure => Some(Domain::Positive),
-        Var::Roughness | Var::VapourPressure => Some(Domain::NonNegative),
+        Var::Length | Var::Diameter | Var::WaveSpeed | Var::Density | Var::Viscosity => {
+            Some(Domain::Positive)
+        }
+        Var::Roughness => Some(Domain::NonNegative),
         Var::InitialPressure | Var::InitialFlow | Var::P1 | Var::Q1 | Var::P2 | Var::Q2 => {
             Some(Domain::Finite)
         }
@@ -453,7 +429,7 @@ impl LineFmu {
     }
 
     /// The parameters that must agree with one another, checked when one of them is set:
-    /// roughness below half the diameter, vapour pressure below the outlet pressure.
+    /// roughness below half the diameter (the vapour and outlet pressures: [`CAVITATION_KEYS`]).
     fn check_combination(&self, key: Var, value: f64) -> Result<(), ModelError> {
         let (rule, other, other_value, ok) = match key {
             Var::Roughness => (
@@ -467,18 +443,6 @@ impl LineFmu {
                 Var::Roughness,
                 self.friction.roughness,
                 value > 2.0 * self.friction.roughness,
-            ),
-            Var::VapourPressure => (
-                "vapour_pressure < outlet_pressure",
-                Var::OutletPressure,
-                self.cavitation.outlet_pressure,
-                value < self.cavitation.outlet_pressure,
-            ),
-            Var::OutletPressure => (
-                "outlet_pressure > vapour_pressure",
-                Var::VapourPressure,
-                self.cavitation.vapour_pressure,
-                value > self.cavitation.vapour_pressure,
             ),
             _ => return Ok(()),
         };
@@ -544,11 +508,7 @@ impl FmiModel for LineFmu {
                 roughness: start(Var::Roughness),
             },
             reaches: start(Var::Reaches) as usize,
-            cavitation: Cavitation {
-                enabled: start(Var::CavitationSwitch) == 1.0,
-                vapour_pressure: start(Var::VapourPressure),
-                outlet_pressure: start(Var::OutletPressure),
-            },
+            cavitation: CAVITATION_KEYS.start(VARIABLES),
             initial: (start(Var::InitialPressure), start(Var::InitialFlow)),
             sampling: [Var::Port1Sampling, Var::Port2Sampling]
                 .map(|key| sampling_of(start(key) as i32)),
@@ -558,6 +518,9 @@ impl FmiModel for LineFmu {
     }
 
     fn get_real(&self, key: Var) -> Result<f64, ModelError> {
+        if let Some(value) = CAVITATION_KEYS.get_real(&self.cavitation, key) {
+            return Ok(value);
+        }
         let p = &self.params;
         Ok(match key {
             Var::Length => p.length,
@@ -568,8 +531,6 @@ impl FmiModel for LineFmu {
             Var::InitialFlow => self.initial.1,
             Var::Viscosity => self.friction.viscosity,
             Var::Roughness => self.friction.roughness,
-            Var::VapourPressure => self.cavitation.vapour_pressure,
-            Var::OutletPressure => self.cavitation.outlet_pressure,
             Var::P1 => self.ports[0].pressure,
             Var::Q1 => self.ports[0].flow,
             Var::P2 => self.ports[1].pressure,
@@ -585,7 +546,9 @@ impl FmiModel for LineFmu {
             | Var::Port2Sampling
             | Var::Friction
             | Var::Reaches
-            | Var::CavitationSwitch => {
+            | Var::CavitationSwitch
+            | Var::VapourPressure
+            | Var::OutletPressure => {
                 return Err(ModelError(format!(
                     "{} is not a Real variable",
                     name_of(VARIABLES, key)
@@ -601,12 +564,16 @@ impl FmiModel for LineFmu {
             Var::Friction => Ok(friction_value(self.friction.model)),
             // At most MAX_REACHES, so it fits.
             Var::Reaches => Ok(self.reaches as i32),
-            Var::CavitationSwitch => Ok(i32::from(self.cavitation.enabled)),
-            _ => Err(not_integer(VARIABLES, key)),
+            _ => CAVITATION_KEYS
+                .get_integer(&self.cavitation, key)
+                .ok_or_else(|| not_integer(VARIABLES, key)),
         }
     }
 
     fn set_real(&mut self, key: Var, value: f64) -> Result<(), ModelError> {
+        if let Some(done) = CAVITATION_KEYS.set_real(VARIABLES, &mut self.cavitation, key, value) {
+            return done;
+        }
         let Some(domain) = domain(key) else {
             return Err(not_settable(VARIABLES, key));
         };
@@ -621,8 +588,6 @@ impl FmiModel for LineFmu {
             Var::InitialFlow => self.initial.1 = value,
             Var::Viscosity => self.friction.viscosity = value,
             Var::Roughness => self.friction.roughness = value,
-            Var::VapourPressure => self.cavitation.vapour_pressure = value,
-            Var::OutletPressure => self.cavitation.outlet_pressure = value,
             Var::P1 => self.ports[0].pressure = value,
             Var::Q1 => self.ports[0].flow = value,
             Var::P2 => self.ports[1].pressure = value,
@@ -633,6 +598,10 @@ impl FmiModel for LineFmu {
     }
 
     fn set_integer(&mut self, key: Var, value: i32) -> Result<(), ModelError> {
+        if let Some(done) = CAVITATION_KEYS.set_integer(VARIABLES, &mut self.cavitation, key, value)
+        {
+            return done;
+        }
         let name = name_of(VARIABLES, key);
         match key {
             Var::Port1Sampling | Var::Port2Sampling => {
@@ -643,10 +612,6 @@ impl FmiModel for LineFmu {
             Var::Friction => {
                 item_of(&FRICTION_MODEL, name, value)?;
                 self.friction.model = friction_of(value);
-            }
-            Var::CavitationSwitch => {
-                item_of(&CAVITATION, name, value)?;
-                self.cavitation.enabled = value == 1;
             }
             Var::Reaches => {
                 if !(1..=MAX_REACHES).contains(&value) {

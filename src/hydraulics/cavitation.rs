@@ -57,6 +57,44 @@ impl Cavitation {
         Ok(())
     }
 
+    /// Checks a new value of one of the pair (vapour pressure, outlet pressure) against the
+    /// other: `p_v < p_out` must hold. `key` is the one being set, `vapour` and `outlet` name the
+    /// pair in the caller's variable table; the conflict names the rule and the other value.
+    pub fn check_pair<K: Copy + PartialEq>(
+        &self,
+        key: K,
+        value: f64,
+        vapour: K,
+        outlet: K,
+    ) -> Result<(), PairConflict<K>> {
+        let (rule, other, other_value, ok) = if key == vapour {
+            (
+                "vapour_pressure < outlet_pressure",
+                outlet,
+                self.outlet_pressure,
+                value < self.outlet_pressure,
+            )
+        } else if key == outlet {
+            (
+                "outlet_pressure > vapour_pressure",
+                vapour,
+                self.vapour_pressure,
+                value > self.vapour_pressure,
+            )
+        } else {
+            return Ok(());
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(PairConflict {
+                rule,
+                other,
+                other_value,
+            })
+        }
+    }
+
     /// The gauge floor `p_v − p_out` (Pa), −∞ when switched off.
     pub fn floor(&self) -> f64 {
         if self.enabled {
@@ -65,6 +103,14 @@ impl Cavitation {
             f64::NEG_INFINITY
         }
     }
+}
+
+/// Why a vapour or outlet pressure was refused: the rule it breaks and the other of the pair.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairConflict<K> {
+    pub rule: &'static str,
+    pub other: K,
+    pub other_value: f64,
 }
 
 impl Default for Cavitation {
@@ -98,4 +144,35 @@ pub fn cavity_section(
         (floor, cavity + h * (2.0 * floor - a_plus - a_minus) / zc)
     };
     (p, 2.0 * p - a_minus, 2.0 * p - a_plus, volume)
+}
+
+/// How an end with a vapour cavity takes a step of length `h` with `c` held (DVCM at a line
+/// end, hydraulics.md §7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EndStep {
+    /// The liquid touches the end for the whole step: it is solved with the wave `wave`, which
+    /// is `c` less what refills the cavity within the step, `c − Zc·V/h` (so a cavity collapses
+    /// in this step, and its collapse is the pressure rise of filling it).
+    Liquid { wave: f64 },
+    /// The end is held at the floor; the cavity takes up the difference of the flows.
+    Vapour,
+}
+
+/// The step of an end with the cavity `cavity` (m³), wave `c`, impedance `zc`, floor `floor`
+/// (Pa), step `h`, whose liquid solution with a wave `w` has the pressure `liquid(w)`: liquid if
+/// that pressure with the refilling wave is at or above the floor.
+pub fn end_step(
+    c: f64,
+    zc: f64,
+    cavity: f64,
+    floor: f64,
+    h: f64,
+    liquid: impl Fn(f64) -> f64,
+) -> EndStep {
+    let wave = if cavity > 0.0 { c - zc * cavity / h } else { c };
+    if liquid(wave) >= floor {
+        EndStep::Liquid { wave }
+    } else {
+        EndStep::Vapour
+    }
 }

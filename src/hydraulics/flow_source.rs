@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::cavitation::Cavitation;
+use super::cavitation::{Cavitation, EndStep, end_step};
 use super::line::{EndError, Port, TlmEnd, finite};
 use crate::model::DomainError;
 
@@ -170,18 +170,11 @@ impl TlmEnd for PrescribedFlow {
 
     fn advance(&mut self, c: f64, zc: f64, h: f64) -> Result<Port, EndError> {
         let q = self.schedule.mean(self.time, h);
-        let mut pressure = c - zc * q;
-        let mut cavity = 0.0;
-        if self.cavity > 0.0 || pressure < self.floor {
-            // The pressure that fills the cavity in this step exactly, or the floor.
-            let closing = c - zc * (q + self.cavity / h);
-            if closing < self.floor {
-                pressure = self.floor;
-                cavity = self.cavity + h * (q + (pressure - c) / zc);
-            } else {
-                pressure = closing;
-            }
-        }
+        let (pressure, cavity) = match end_step(c, zc, self.cavity, self.floor, h, |w| w - zc * q) {
+            EndStep::Liquid { wave } => (wave - zc * q, 0.0),
+            // The schedule draws on at the floor; the cavity takes what the line does not bring.
+            EndStep::Vapour => (self.floor, self.cavity + h * (q + (self.floor - c) / zc)),
+        };
         let flow = (pressure - c) / zc;
         if !(pressure.is_finite() && flow.is_finite()) {
             return Err(EndError(format!(

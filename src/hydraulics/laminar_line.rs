@@ -13,6 +13,13 @@
 //! converges everywhere in the plane. A tank at x = 0 and a closed end at x = L have the modes
 //! `cosh Γ(s) = 0`, i.e. `Γ(s) = iπ(k − ½)`, solved by the secant method from the lossless
 //! root.
+//!
+//! **Time responses** ([`LaminarLine::closure_rise`]): the water hammer of an instant closure,
+//! `Δp(s) = Zc(s)·tanh Γ(s)·q0/s`, is written as its travelling waves,
+//! `Zc(s)·q0/s·(1 + 2·Σₙ (−1)ⁿ·e^{−2nΓ(s)})`; each wave, with its delay `2nT` taken out, has its
+//! singularities on the negative real axis only (the zeros of J₀ and the branch point at 0),
+//! so it is inverted by the fixed Talbot contour (Abate and Valkó 2004), which the modes near
+//! the imaginary axis of `tanh Γ` would defeat if the whole were inverted at once.
 
 use nalgebra::Complex;
 
@@ -125,5 +132,62 @@ impl LaminarLine {
                 }
             })
             .collect()
+    }
+}
+
+/// Nodes of the fixed Talbot contour: with `r = 2M/(5t)` its error falls as `10^(−0.6·M)`; the
+/// sum loses `e^{rt} = e^{0.4·M}` to cancellation, so 24 nodes leave about 1e-11 in double
+/// precision.
+const TALBOT_NODES: usize = 24;
+
+/// `f(t)` from its Laplace transform `F` by the fixed Talbot method (Abate and Valkó 2004):
+/// `s(θ) = rθ(cot θ + i)`, `f ≈ (r/M)·[½F(r)e^{rt} + Σₖ Re(e^{ts}F(s)(1 + iσ(θₖ)))]`,
+/// `σ = θ + (θ·cot θ − 1)·cot θ`, `θₖ = kπ/M`. `F` must be analytic off the negative real axis.
+pub fn talbot(f: impl Fn(C) -> C, t: f64) -> f64 {
+    let m = TALBOT_NODES as f64;
+    let r = 2.0 * m / (5.0 * t);
+    let mut sum = 0.5 * (f(C::new(r, 0.0)) * (r * t).exp()).re;
+    for k in 1..TALBOT_NODES {
+        let theta = k as f64 * std::f64::consts::PI / m;
+        let cot = 1.0 / theta.tan();
+        let s = C::new(r * theta * cot, r * theta);
+        let sigma = theta + (theta * cot - 1.0) * cot;
+        sum += ((s * t).exp() * f(s) * C::new(1.0, sigma)).re;
+    }
+    r / m * sum
+}
+
+impl LaminarLine {
+    /// The pressure rise at the closed end of tank → line → closed end at time `t` (s) after
+    /// the flow `q0` (m³/s) leaving there stops at once, relative to the steady pressure before
+    /// (the linear line: valid while the flow stays laminar). It starts at Joukowsky's `Zc₀·q0`
+    /// and settles at the Poiseuille drop `8ρνL·q0/(Ap·r²)` that the stopped flow no longer
+    /// loses.
+    pub fn closure_rise(&self, q0: f64, t: f64) -> f64 {
+        if t <= 0.0 {
+            return 0.0;
+        }
+        let delay = self.line.delay();
+        let one = C::new(1.0, 0.0);
+        let mut total = 0.0;
+        let mut n = 0usize;
+        while (2 * n) as f64 * delay < t {
+            let shift = 2.0 * n as f64 * delay;
+            let wave = |s: C| {
+                let w = (one - self.viscous_factor(s)).sqrt();
+                let zc = C::new(self.line.impedance(), 0.0) / w;
+                // e^{−2n(Γ − sT)}: the wave's dispersion and loss, its delay taken out.
+                let travel = (s * delay * (one / w - one) * (-2.0 * n as f64)).exp();
+                zc * travel / s
+            };
+            let weight = match n {
+                0 => 1.0,
+                _ if n % 2 == 1 => -2.0,
+                _ => 2.0,
+            };
+            total += weight * talbot(wave, t - shift);
+            n += 1;
+        }
+        total * q0
     }
 }

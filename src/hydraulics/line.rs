@@ -169,6 +169,22 @@ pub enum LineError {
     },
 }
 
+/// Refuses a port report with a pressure or flow that is not finite, naming the port (1 or 2).
+pub fn check_ports(ports: &[Port; 2]) -> Result<(), LineError> {
+    for (i, port) in ports.iter().enumerate() {
+        for (name, value) in [("pressure", port.pressure), ("flow", port.flow)] {
+            if !value.is_finite() {
+                return Err(LineError::NotFinite {
+                    port: i + 1,
+                    name,
+                    value,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// What an end reports of a step: its means over the step (exact and conservative), or its
 /// values at the end of the step (a component that cannot integrate its flow); the line then
 /// takes the trapezoid of successive values as the step's wave, which is second order.
@@ -280,17 +296,7 @@ impl Line {
         self.check_step(h)?;
         // Also at the first step: its ports seed the point-sampled trapezoid, so a NaN there
         // would reach the waves one step later.
-        for (i, port) in ports.iter().enumerate() {
-            for (name, value) in [("pressure", port.pressure), ("flow", port.flow)] {
-                if !value.is_finite() {
-                    return Err(LineError::NotFinite {
-                        port: i + 1,
-                        name,
-                        value,
-                    });
-                }
-            }
-        }
+        check_ports(&ports)?;
         if self.step.is_none() {
             self.step = Some(h);
             let n = self.delay / h;

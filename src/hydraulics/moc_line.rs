@@ -35,7 +35,7 @@ use serde::{Deserialize, Serialize};
 
 use super::cavitation::{Cavitation, cavity_section};
 use super::friction::{FrictionModel, FrictionParams, SteadyFriction, Weighting};
-use super::line::{LineError, LineParams, Port, Sampling, finite};
+use super::line::{LineError, LineParams, Port, Sampling, check_ports, finite};
 use super::pipe::TlmLine;
 use crate::model::DomainError;
 
@@ -402,17 +402,7 @@ impl TlmLine for MocLine {
 
     fn advance(&mut self, h: f64, ports: [Port; 2]) -> Result<(), LineError> {
         self.check_step(h)?;
-        for (i, port) in ports.iter().enumerate() {
-            for (name, value) in [("pressure", port.pressure), ("flow", port.flow)] {
-                if !value.is_finite() {
-                    return Err(LineError::NotFinite {
-                        port: i + 1,
-                        name,
-                        value,
-                    });
-                }
-            }
-        }
+        check_ports(&ports)?;
         if self.grid.is_none() {
             self.grid = Some(self.grid_for(h)?);
         }

@@ -34,13 +34,31 @@ pub fn tlm_pressure(c: f64, b: f64) -> f64 {
     s * s
 }
 
+/// `p` of the TLM port with the liquid allowed below the outlet's pressure: [`tlm_pressure`]
+/// for `c > 0`, and `c` itself for `c ≤ 0`, where the valve passes no flow (it does not draw
+/// from its outlet) and the end is a closed one.
+pub fn floored_tlm_pressure(c: f64, b: f64) -> f64 {
+    if c <= 0.0 {
+        c
+    } else {
+        tlm_pressure(c, b.max(0.0))
+    }
+}
+
 /// What drives the valve, dimensionless and held over a step.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Inlet {
     /// The pressure difference across the valve, `(p − p_back)/p_ref`.
     Pressure(f64),
-    /// A line end: wave variable `c/p_ref` and impedance `Zc·q_ref/p_ref`.
+    /// A line end: wave variable `c/p_ref` and impedance `Zc·q_ref/p_ref`. With `c ≤ 0` the
+    /// plug feels 0 (the ideal liquid without a vapour floor: today's valve).
     Line { wave: f64, impedance: f64 },
+    /// A line end whose liquid may be pulled below the outlet's pressure, down to the vapour
+    /// floor (column separation switched on, hydraulics.md §7): as [`Inlet::Line`], but with
+    /// `c ≤ 0` the plug, the seat flow (none) and the line all see `p = c`. The caller keeps
+    /// `c` at or above the floor ([`crate::hydraulics::cavitation::end_step`]); below it the
+    /// end is at the floor, an [`Inlet::Pressure`].
+    FlooredLine { wave: f64, impedance: f64 },
 }
 
 impl Inlet {
@@ -49,6 +67,7 @@ impl Inlet {
         match *self {
             Inlet::Pressure(p) => p,
             Inlet::Line { wave, impedance } => tlm_pressure(wave, impedance * lift.max(0.0)),
+            Inlet::FlooredLine { wave, impedance } => floored_tlm_pressure(wave, impedance * lift),
         }
     }
 }
@@ -227,5 +246,8 @@ mod tests {
         }
         assert_eq!(tlm_pressure(-1.0, 0.5), 0.0);
         assert_eq!(tlm_pressure(4.0, 0.0), 4.0);
+        // With the floor the suction reaches the plug; above 0 nothing changes.
+        assert_eq!(floored_tlm_pressure(-1.0, 0.5), -1.0);
+        assert_eq!(floored_tlm_pressure(2.0, 50.0), tlm_pressure(2.0, 50.0));
     }
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="PumpedVolume" instantiationToken="{044fca82-5e4f-a36f-d347-74259c743ed9}" description="Pump-fed compliant volume with a flow port: (V/E) p&apos; = Q - outflow" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="PumpedVolume" instantiationToken="{9ebeb6e0-1b5d-c84c-4c8c-82e303ad6448}" description="Pump-fed compliant volume with a flow port: (V/E) p&apos; = Q - outflow" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="PumpedVolume" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false" mightReturnEarlyFromDoStep="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -52,6 +52,12 @@
       <BaseUnit kg="1" m="-4" s="-1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <EnumerationType name="Cavitation" description="column separation at the vapour pressure (DVCM)">
+      <Item name="off" value="0" description="the ideal liquid: pressure may fall without bound"/>
+      <Item name="on" value="1" description="pressure floored at vapour_pressure - outlet_pressure (gauge), vapour cavities take up the flow"/>
+    </EnumerationType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Impacts, bypasses, releases and the steps that contain them"/>
     <Category name="logStatusWarning" description="Calls that return a warning"/>
@@ -68,15 +74,21 @@
     <Float64 name="pump_flow" valueReference="4" description="pump flow Q into the volume" causality="input" variability="continuous" unit="m3/s" start="1e-4"/>
     <Float64 name="outflow" valueReference="5" description="flow drawn from the volume (held over a step)" causality="input" variability="continuous" unit="m3/s" start="0"/>
     <Float64 name="p" valueReference="10" description="pressure of the volume" causality="output" variability="continuous" initial="calculated" unit="Pa"/>
-    <Float64 name="stored_volume" valueReference="20" description="fluid stored by compression (V/E)*p" causality="output" variability="continuous" initial="calculated" unit="m3"/>
+    <Float64 name="stored_volume" valueReference="20" description="fluid stored by compression (V/E)*p, less the vapour cavity" causality="output" variability="continuous" initial="calculated" unit="m3"/>
     <Float64 name="pumped" valueReference="21" description="volume the pump delivered so far" causality="output" variability="continuous" initial="calculated" unit="m3"/>
+    <Enumeration name="cavitation" valueReference="30" description="column separation in the volume: off, or on (pressure floored at vapour_pressure - outlet_pressure, a vapour cavity taking up the flow)" causality="parameter" variability="fixed" initial="exact" declaredType="Cavitation" start="0"/>
+    <Float64 name="vapour_pressure" valueReference="31" description="vapour pressure of the liquid, absolute (&gt;= 0, &lt; outlet_pressure)" causality="parameter" variability="fixed" initial="exact" unit="Pa" start="2339.2"/>
+    <Float64 name="outlet_pressure" valueReference="32" description="absolute pressure that the gauge pressures count from (&gt; vapour_pressure)" causality="parameter" variability="fixed" initial="exact" unit="Pa" start="101325"/>
+    <Float64 name="cavity_volume" valueReference="33" description="vapour cavity in the volume after the last step" causality="output" variability="continuous" initial="calculated" unit="m3"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="10" dependencies=""/>
     <Output valueReference="20" dependencies=""/>
     <Output valueReference="21" dependencies=""/>
+    <Output valueReference="33" dependencies=""/>
     <InitialUnknown valueReference="10"/>
     <InitialUnknown valueReference="20"/>
     <InitialUnknown valueReference="21"/>
+    <InitialUnknown valueReference="33"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PumpedVolumeTlm" guid="{54be694e-7443-00a6-fb9c-73d8ea703983}" description="Pump-fed compliant volume at the end of a TLM line: (V/E) p&apos; = Q - (p - c)/Zc, solved exactly" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PumpedVolumeTlm" guid="{06a0de4c-062d-5909-b697-1edde3672a6a}" description="Pump-fed compliant volume at the end of a TLM line: (V/E) p&apos; = Q - (p - c)/Zc, solved exactly" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PumpedVolumeTlm" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -52,6 +52,14 @@
       <BaseUnit kg="1" m="-4" s="-1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Cavitation" description="column separation at the vapour pressure (DVCM)">
+      <Enumeration>
+        <Item name="off" value="0" description="the ideal liquid: pressure may fall without bound"/>
+        <Item name="on" value="1" description="pressure floored at vapour_pressure - outlet_pressure (gauge), vapour cavities take up the flow"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Impacts, bypasses, releases and the steps that contain them"/>
     <Category name="logStatusWarning" description="Calls that return a warning"/>
@@ -91,10 +99,22 @@
     <ScalarVariable name="pressure" valueReference="13" description="pressure of the volume now" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <ScalarVariable name="stored_volume" valueReference="20" description="fluid stored by compression (V/E)*p" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="stored_volume" valueReference="20" description="fluid stored by compression (V/E)*p, less the vapour cavity" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3"/>
     </ScalarVariable>
     <ScalarVariable name="pumped" valueReference="21" description="volume the pump delivered so far" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m3"/>
+    </ScalarVariable>
+    <ScalarVariable name="cavitation" valueReference="30" description="column separation in the volume: off, or on (pressure floored at vapour_pressure - outlet_pressure, a vapour cavity taking up the flow)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Cavitation" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="vapour_pressure" valueReference="31" description="vapour pressure of the liquid, absolute (&gt;= 0, &lt; outlet_pressure)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="2339.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="outlet_pressure" valueReference="32" description="absolute pressure that the gauge pressures count from (&gt; vapour_pressure)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="101325"/>
+    </ScalarVariable>
+    <ScalarVariable name="cavity_volume" valueReference="33" description="vapour cavity in the volume after the last step" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3"/>
     </ScalarVariable>
   </ModelVariables>
@@ -105,6 +125,7 @@
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="8"/>
@@ -112,6 +133,7 @@
       <Unknown index="10"/>
       <Unknown index="11"/>
       <Unknown index="12"/>
+      <Unknown index="16"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

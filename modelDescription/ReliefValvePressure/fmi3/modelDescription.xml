@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ReliefValvePressure" instantiationToken="{164bc2cd-4b64-57db-131b-2f5235005177}" description="Direct spring-loaded relief valve driven by its inlet and back pressure (SI; Co-Simulation, inputs held over a step): valve flow, lift and mode out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ReliefValvePressure" instantiationToken="{9fd6b59b-08ed-c474-ad32-ef56d3a3bcdc}" description="Direct spring-loaded relief valve driven by its inlet and back pressure (SI; Co-Simulation, inputs held over a step): valve flow, lift and mode out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ReliefValvePressure" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="true" mightReturnEarlyFromDoStep="true"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -91,7 +91,7 @@
     <Float64 name="back_pressure" valueReference="32" description="pressure at the valve outlet, held over each step" causality="input" variability="continuous" unit="Pa" displayUnit="bar" start="0"/>
     <Float64 name="valve_flow" valueReference="50" description="valve flow Qv = Cq*x*sqrt(p - p_back) (none backwards)" causality="output" variability="continuous" initial="calculated" unit="m3/s" displayUnit="l/min"/>
     <Float64 name="vented_volume" valueReference="55" description="volume vented since initialization, the integral of valve_flow" causality="output" variability="continuous" initial="calculated" unit="m3" displayUnit="l"/>
-    <Float64 name="mean_flow" valueReference="56" description="mean of valve_flow over the last communication step (valve_flow before the first)" causality="output" variability="continuous" initial="calculated" unit="m3/s" displayUnit="l/min"/>
+    <Float64 name="mean_flow" valueReference="56" description="mean of valve_flow over the last communication step (valve_flow before the first); at a TLM port with cavitation on, the mean flow out of the line: plus the vapour cavity&apos;s refilling, less its growth" causality="output" variability="continuous" initial="calculated" unit="m3/s" displayUnit="l/min"/>
     <Float64 name="lift" valueReference="40" description="plug lift x above the seat (&gt;= 0)" causality="output" variability="continuous" initial="exact" unit="m" displayUnit="mm" start="0" nominal="4e-6"/>
     <Float64 name="velocity" valueReference="41" description="plug velocity v" causality="output" variability="continuous" initial="exact" unit="m/s" displayUnit="mm/s" start="0" nominal="0.0176"/>
     <Enumeration name="mode" valueReference="51" description="flight (off the seat) or stick (resting on the seat)" causality="output" variability="discrete" initial="calculated" declaredType="Mode"/>

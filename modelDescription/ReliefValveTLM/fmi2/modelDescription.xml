@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ReliefValveTLM" guid="{eebb34a7-5377-01c4-2b40-28e24d3f437f}" description="Direct spring-loaded relief valve at the end of a transmission line (SI; Co-Simulation, wave variable and impedance held over a step): port pressure and valve flow out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ReliefValveTLM" guid="{627fb584-3839-e049-8ccf-c4596b7144d6}" description="Direct spring-loaded relief valve at the end of a transmission line (SI; Co-Simulation, wave variable and impedance held over a step): port pressure and valve flow out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ReliefValveTLM" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -57,6 +57,12 @@
       <Enumeration>
         <Item name="flight" value="0" description="off the seat"/>
         <Item name="stick" value="1" description="resting on the seat"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Cavitation" description="column separation at the vapour pressure (DVCM)">
+      <Enumeration>
+        <Item name="off" value="0" description="the ideal liquid: pressure may fall without bound"/>
+        <Item name="on" value="1" description="pressure floored at vapour_pressure - outlet_pressure (gauge), vapour cavities take up the flow"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -144,10 +150,22 @@
     <ScalarVariable name="mean_pressure" valueReference="57" description="mean port pressure over the last step, c - Zc*mean_flow (exact: c and Zc are held)" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
+    <ScalarVariable name="cavitation" valueReference="80" description="column separation at the valve&apos;s inlet: off (the plug feels max(p, 0), the line p = c), or on (one pressure for plug and line, floored at vapour_pressure - outlet_pressure, a vapour cavity taking up the flow)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Cavitation" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="vapour_pressure" valueReference="81" description="vapour pressure of the liquid, absolute (&gt;= 0, &lt; outlet_pressure)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="2339.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="outlet_pressure" valueReference="82" description="absolute pressure that the gauge pressures count from (&gt; vapour_pressure)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="101325"/>
+    </ScalarVariable>
+    <ScalarVariable name="cavity_volume" valueReference="83" description="vapour cavity at the valve&apos;s inlet after the last step" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m3"/>
+    </ScalarVariable>
     <ScalarVariable name="vented_volume" valueReference="55" description="volume vented since initialization, the integral of valve_flow" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3" displayUnit="l"/>
     </ScalarVariable>
-    <ScalarVariable name="mean_flow" valueReference="56" description="mean of valve_flow over the last communication step (valve_flow before the first)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="mean_flow" valueReference="56" description="mean of valve_flow over the last communication step (valve_flow before the first); at a TLM port with cavitation on, the mean flow out of the line: plus the vapour cavity&apos;s refilling, less its growth" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s" displayUnit="l/min"/>
     </ScalarVariable>
     <ScalarVariable name="lift" valueReference="40" description="plug lift x above the seat (&gt;= 0)" causality="output" variability="continuous" initial="exact">
@@ -180,20 +198,21 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="23" dependencies="21 22 28"/>
-      <Unknown index="24" dependencies="21 22 28"/>
+      <Unknown index="23" dependencies="21 22 32"/>
+      <Unknown index="24" dependencies="21 22 32"/>
       <Unknown index="25" dependencies=""/>
-      <Unknown index="26" dependencies=""/>
-      <Unknown index="27" dependencies=""/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
       <Unknown index="32"/>
       <Unknown index="33"/>
-      <Unknown index="34" dependencies=""/>
-      <Unknown index="35" dependencies=""/>
-      <Unknown index="36" dependencies=""/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38" dependencies=""/>
+      <Unknown index="39" dependencies=""/>
+      <Unknown index="40" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="13"/>
@@ -207,15 +226,16 @@
       <Unknown index="23"/>
       <Unknown index="24"/>
       <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
+      <Unknown index="29"/>
       <Unknown index="30"/>
       <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
       <Unknown index="34"/>
       <Unknown index="35"/>
       <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ReliefValveTLM" instantiationToken="{20b0db08-eab3-b664-3c6a-2dad65ff2df5}" description="Direct spring-loaded relief valve at the end of a transmission line (SI; Co-Simulation, wave variable and impedance held over a step): port pressure and valve flow out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ReliefValveTLM" instantiationToken="{85edb405-c81f-14b2-5ae6-281db274ce58}" description="Direct spring-loaded relief valve at the end of a transmission line (SI; Co-Simulation, wave variable and impedance held over a step): port pressure and valve flow out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ReliefValveTLM" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="true" mightReturnEarlyFromDoStep="true"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -57,6 +57,10 @@
       <Item name="flight" value="0" description="off the seat"/>
       <Item name="stick" value="1" description="resting on the seat"/>
     </EnumerationType>
+    <EnumerationType name="Cavitation" description="column separation at the vapour pressure (DVCM)">
+      <Item name="off" value="0" description="the ideal liquid: pressure may fall without bound"/>
+      <Item name="on" value="1" description="pressure floored at vapour_pressure - outlet_pressure (gauge), vapour cavities take up the flow"/>
+    </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Impacts, bypasses, releases and the steps that contain them"/>
@@ -92,8 +96,12 @@
     <Float64 name="pressure" valueReference="42" description="pressure at the port p = c - Zc*Qv" causality="output" variability="continuous" initial="calculated" unit="Pa" displayUnit="bar"/>
     <Float64 name="valve_flow" valueReference="50" description="valve flow Qv = Cq*x*sqrt(p), out of the line" causality="output" variability="continuous" initial="calculated" unit="m3/s" displayUnit="l/min"/>
     <Float64 name="mean_pressure" valueReference="57" description="mean port pressure over the last step, c - Zc*mean_flow (exact: c and Zc are held)" causality="output" variability="continuous" initial="calculated" unit="Pa" displayUnit="bar"/>
+    <Enumeration name="cavitation" valueReference="80" description="column separation at the valve&apos;s inlet: off (the plug feels max(p, 0), the line p = c), or on (one pressure for plug and line, floored at vapour_pressure - outlet_pressure, a vapour cavity taking up the flow)" causality="parameter" variability="fixed" initial="exact" declaredType="Cavitation" start="0"/>
+    <Float64 name="vapour_pressure" valueReference="81" description="vapour pressure of the liquid, absolute (&gt;= 0, &lt; outlet_pressure)" causality="parameter" variability="fixed" initial="exact" unit="Pa" start="2339.2"/>
+    <Float64 name="outlet_pressure" valueReference="82" description="absolute pressure that the gauge pressures count from (&gt; vapour_pressure)" causality="parameter" variability="fixed" initial="exact" unit="Pa" start="101325"/>
+    <Float64 name="cavity_volume" valueReference="83" description="vapour cavity at the valve&apos;s inlet after the last step" causality="output" variability="continuous" initial="calculated" unit="m3"/>
     <Float64 name="vented_volume" valueReference="55" description="volume vented since initialization, the integral of valve_flow" causality="output" variability="continuous" initial="calculated" unit="m3" displayUnit="l"/>
-    <Float64 name="mean_flow" valueReference="56" description="mean of valve_flow over the last communication step (valve_flow before the first)" causality="output" variability="continuous" initial="calculated" unit="m3/s" displayUnit="l/min"/>
+    <Float64 name="mean_flow" valueReference="56" description="mean of valve_flow over the last communication step (valve_flow before the first); at a TLM port with cavitation on, the mean flow out of the line: plus the vapour cavity&apos;s refilling, less its growth" causality="output" variability="continuous" initial="calculated" unit="m3/s" displayUnit="l/min"/>
     <Float64 name="lift" valueReference="40" description="plug lift x above the seat (&gt;= 0)" causality="output" variability="continuous" initial="exact" unit="m" displayUnit="mm" start="0" nominal="4e-6"/>
     <Float64 name="velocity" valueReference="41" description="plug velocity v" causality="output" variability="continuous" initial="exact" unit="m/s" displayUnit="mm/s" start="0" nominal="0.0176"/>
     <Enumeration name="mode" valueReference="51" description="flight (off the seat) or stick (resting on the seat)" causality="output" variability="discrete" initial="calculated" declaredType="Mode"/>
@@ -108,6 +116,7 @@
     <Output valueReference="42" dependencies="33 34 40"/>
     <Output valueReference="50" dependencies="33 34 40"/>
     <Output valueReference="57" dependencies=""/>
+    <Output valueReference="83" dependencies=""/>
     <Output valueReference="55" dependencies=""/>
     <Output valueReference="56" dependencies=""/>
     <Output valueReference="40"/>
@@ -130,6 +139,7 @@
     <InitialUnknown valueReference="42"/>
     <InitialUnknown valueReference="50"/>
     <InitialUnknown valueReference="57"/>
+    <InitialUnknown valueReference="83"/>
     <InitialUnknown valueReference="55"/>
     <InitialUnknown valueReference="56"/>
     <InitialUnknown valueReference="51"/>
