@@ -44,22 +44,43 @@ pub fn darcy_factor(re: f64, relative_roughness: f64) -> f64 {
 
 /// Colebrook–White, `1/√f = −2·log10(ε/(3.7d) + 2.51/(Re·√f))`, by Newton's method in
 /// `x = 1/√f` on `g(x) = x + 2·log10(A + B·x)` (`A = ε/(3.7d)`, `B = 2.51/Re`; g is increasing
-/// and concave, so Newton from Haaland's value converges in three or four passes); it stops
-/// when a correction is within a few ulps (or after 50, which it never needs).
+/// and concave, so Newton from Haaland's value converges in three or four passes); see
+/// [`colebrook_from`] for when it stops.
 pub fn colebrook(re: f64, relative_roughness: f64) -> f64 {
-    let a = relative_roughness / 3.7;
-    let b = 2.51 / re;
-    let k = 2.0 / std::f64::consts::LN_10;
-    let mut x = 1.0 / haaland(re, relative_roughness).sqrt();
+    let guess = 1.0 / haaland(re, relative_roughness).sqrt();
+    colebrook_from(re, relative_roughness, guess).0
+}
+
+/// [`colebrook`] from a guess `x = 1/√f` (a section's last value: the friction factor changes
+/// little from one step to the next, so one or two passes do); returns `f` and its `x`. Newton
+/// converges quadratically here, so once a correction is below 1e-8 of x, what it leaves is
+/// of the order of its square, below the last bit: it stops after applying that correction
+/// (or after 50, which it never needs).
+pub fn colebrook_from(re: f64, relative_roughness: f64, guess: f64) -> (f64, f64) {
+    let mut x = guess;
     for _ in 0..50 {
-        let inner = a + b * x;
-        let step = (x + 2.0 * inner.log10()) / (1.0 + k * b / inner);
+        let step = newton_step(re, relative_roughness, x);
         x -= step;
-        if step.abs() <= 4.0 * f64::EPSILON * x {
+        if step.abs() <= 1e-8 * x {
             break;
         }
     }
-    1.0 / (x * x)
+    (1.0 / (x * x), x)
+}
+
+/// One Newton pass of Colebrook–White from `x = 1/√f`: `f` and `x` after it.
+pub fn colebrook_pass(re: f64, relative_roughness: f64, x: f64) -> (f64, f64) {
+    let x = x - newton_step(re, relative_roughness, x);
+    (1.0 / (x * x), x)
+}
+
+/// Newton's correction `g(x)/g'(x)` for Colebrook–White in `x = 1/√f`.
+fn newton_step(re: f64, relative_roughness: f64, x: f64) -> f64 {
+    let a = relative_roughness / 3.7;
+    let b = 2.51 / re;
+    let k = 2.0 / std::f64::consts::LN_10;
+    let inner = a + b * x;
+    (x + 2.0 * inner.log10()) / (1.0 + k * b / inner)
 }
 
 /// Haaland's explicit approximation of Colebrook–White (within about 2 %).
@@ -126,16 +147,26 @@ pub struct SteadyFriction {
     area: f64,
     viscosity: f64,
     relative_roughness: f64,
+    /// What every step would recompute, once: `32ρν/(d²·Ap)`, `ρ/(2·d·Ap²)` (so that
+    /// `R = f·gain·|q|`) and `d/(Ap·ν)` (so that `Re = |q|·that`).
+    laminar: f64,
+    turbulent_gain: f64,
+    reynolds_per_flow: f64,
 }
 
 impl SteadyFriction {
     pub fn new(density: f64, diameter: f64, friction: &FrictionParams) -> Self {
+        let area = std::f64::consts::PI * diameter * diameter / 4.0;
+        let viscosity = friction.viscosity;
         Self {
             density,
             diameter,
-            area: std::f64::consts::PI * diameter * diameter / 4.0,
-            viscosity: friction.viscosity,
+            area,
+            viscosity,
             relative_roughness: friction.roughness / diameter,
+            laminar: 32.0 * density * viscosity / (diameter * diameter * area),
+            turbulent_gain: density / (2.0 * diameter * area * area),
+            reynolds_per_flow: diameter / (area * viscosity),
         }
     }
 
@@ -147,13 +178,31 @@ impl SteadyFriction {
     /// `R(q)` with `∂p/∂x = R(q)·q` (Pa·s/m⁴): `f·ρ·|u|/(2·d·Ap)`, finite at q = 0, where the
     /// flow is laminar and `R = 32·ρ·ν/(d²·Ap)`.
     pub fn resistance(&self, q: f64) -> f64 {
-        let re = self.reynolds(q);
+        self.resistance_from(q, &mut 0.0)
+    }
+
+    /// [`SteadyFriction::resistance`] for a section that evaluates it every step, keeping the
+    /// turbulent `x = 1/√f` of its last call in `guess` (0: none yet). From a last value it
+    /// takes **one** Newton pass of Colebrook–White: its error is of the order of the square of
+    /// the change of `x` since, while the MOC line's linearisation at the last flow already errs
+    /// by the first power of the flow's change; in a steady flow the passes converge to the
+    /// root itself (Darcy–Weisbach exactly). Without one, Colebrook is solved in full.
+    pub fn resistance_from(&self, q: f64, guess: &mut f64) -> f64 {
+        let re = q.abs() * self.reynolds_per_flow;
         if re < LAMINAR_LIMIT {
-            32.0 * self.density * self.viscosity / (self.diameter * self.diameter * self.area)
+            self.laminar
         } else {
-            let u = (q / self.area).abs();
-            darcy_factor(re, self.relative_roughness) * self.density * u
-                / (2.0 * self.diameter * self.area)
+            let (f, x) = if *guess > 0.0 {
+                colebrook_pass(re, self.relative_roughness, *guess)
+            } else {
+                colebrook_from(
+                    re,
+                    self.relative_roughness,
+                    1.0 / haaland(re, self.relative_roughness).sqrt(),
+                )
+            };
+            *guess = x;
+            f * self.turbulent_gain * q.abs()
         }
     }
 

@@ -85,6 +85,8 @@ impl MocParams {
 struct Memory {
     y: Vec<f64>,
     velocity: f64,
+    /// Colebrook's last `1/√f` here (0: none yet), to start the next step's iteration from.
+    colebrook: f64,
 }
 
 /// The friction of the line at the chosen step, evaluated at a section.
@@ -135,35 +137,52 @@ impl Wall {
         Memory {
             y: vec![0.0; self.decay.len()],
             velocity: flow / self.area,
+            colebrook: 0.0,
         }
     }
 
     /// The gradient at flow `q` is `F = slope·q + offset` over this step: the steady part
     /// linearised at the section's last flow, the unsteady part with its memory advanced by the
     /// step (implicit in the new velocity).
-    fn linear(&self, memory: &Memory, last_flow: f64) -> (f64, f64) {
-        let mut slope = self.steady.resistance(last_flow);
+    /// The memory is left decayed by the step (`y_k ← e_k·y_k`), for [`Wall::remember`] to
+    /// add the new velocity's jump: one pass over the terms each.
+    fn linear(&self, memory: &mut Memory, last_flow: f64) -> (f64, f64) {
+        let mut slope = self
+            .steady
+            .resistance_from(last_flow, &mut memory.colebrook);
         let mut offset = 0.0;
         if self.model == FrictionModel::Unsteady {
-            let carried: f64 = memory.y.iter().zip(&self.decay).map(|(y, e)| e * y).sum();
+            let mut carried = 0.0;
+            for (y, e) in memory.y.iter_mut().zip(&self.decay) {
+                *y *= e;
+                carried += *y;
+            }
             offset = self.unsteady_gain * (carried - self.jump_sum * memory.velocity);
             slope += self.unsteady_gain * self.jump_sum / self.area;
         }
         (slope, offset)
     }
 
-    /// Advances the memory to the flow `q` at the end of the step.
-    fn remember(&self, memory: &mut Memory, q: f64) {
+    /// Advances the memory to the flow `q` at the end of the step: decayed by the step first
+    /// (by [`Wall::linear`] at an interior section, here at an end), plus the jump.
+    fn remember(&self, memory: &mut Memory, q: f64, decayed: bool) {
         let v = q / self.area;
-        for ((y, e), j) in memory.y.iter_mut().zip(&self.decay).zip(&self.jump) {
-            *y = e * *y + j * (v - memory.velocity);
+        let dv = v - memory.velocity;
+        if decayed {
+            for (y, j) in memory.y.iter_mut().zip(&self.jump) {
+                *y += j * dv;
+            }
+        } else {
+            for ((y, e), j) in memory.y.iter_mut().zip(&self.decay).zip(&self.jump) {
+                *y = e * *y + j * dv;
+            }
         }
         memory.velocity = v;
     }
 
     /// The gradient at flow `q` with the memory as it stands (for an end, explicit).
-    fn gradient(&self, memory: &Memory, q: f64) -> f64 {
-        let steady = self.steady.gradient(q);
+    fn gradient(&self, memory: &mut Memory, q: f64) -> f64 {
+        let steady = self.steady.resistance_from(q, &mut memory.colebrook) * q;
         if self.model == FrictionModel::Unsteady {
             steady + self.unsteady_gain * memory.y.iter().sum::<f64>()
         } else {
@@ -440,20 +459,23 @@ impl TlmLine for MocLine {
                     grid.backward[n - 1].set(k - 1, wave);
                 }
                 if !lossless {
-                    grid.wall.remember(&mut grid.end_memory[end], port.flow);
+                    grid.wall
+                        .remember(&mut grid.end_memory[end], port.flow, false);
                 }
                 grid.end_flow[end] = port.flow;
             }
         }
-        // The interior sections at step k, from the waves sent one reach time earlier.
+        // The interior sections at step k, from the waves sent one reach time earlier. Every
+        // ring has s + 1 slots, so the slots of cells k − s and k are the same in all of them.
         let floor = self.params.cavitation.floor();
+        let (arriving, sending) = (grid.forward[0].slot(k - s), grid.forward[0].slot(k));
         for i in 1..n {
-            let a_plus = grid.forward[i - 1].get(k - s);
-            let a_minus = grid.backward[i].get(k - s);
+            let a_plus = grid.forward[i - 1].slots[arriving];
+            let a_minus = grid.backward[i].slots[arriving];
             let (ahead, behind, liquid_low, mut q) = if lossless {
                 (a_plus, a_minus, 0.5 * (a_plus + a_minus), 0.0)
             } else {
-                let (slope, offset) = grid.wall.linear(&grid.memory[i - 1], grid.flow[i - 1]);
+                let (slope, offset) = grid.wall.linear(&mut grid.memory[i - 1], grid.flow[i - 1]);
                 let q = (a_plus - a_minus - dx * offset) / (2.0 * zc + dx * slope);
                 // The pressures either side of the section's resistance, sent on.
                 let (p_left, p_right) = (a_plus - zc * q, a_minus + zc * q);
@@ -474,11 +496,11 @@ impl TlmLine for MocLine {
                 (ahead, behind)
             };
             if !lossless {
-                grid.wall.remember(&mut grid.memory[i - 1], q);
+                grid.wall.remember(&mut grid.memory[i - 1], q, true);
                 grid.flow[i - 1] = q;
             }
-            grid.forward[i].set(k, ahead);
-            grid.backward[i - 1].set(k, behind);
+            grid.forward[i].slots[sending] = ahead;
+            grid.backward[i - 1].slots[sending] = behind;
         }
         // The wave variables for step k + 1, with each end's half resistance folded in.
         let next = (k + 1).rem_euclid(3) as usize;
@@ -492,7 +514,7 @@ impl TlmLine for MocLine {
             } else {
                 half * grid
                     .wall
-                    .gradient(&grid.end_memory[end], grid.end_flow[end])
+                    .gradient(&mut grid.end_memory[end], grid.end_flow[end])
             };
             grid.end_friction[end][next] = f;
             self.c[end] = arrival + f;
