@@ -34,9 +34,17 @@ struct Run {
     samples: Vec<(f64, f64, f64)>,
     impacts: i32,
     largest_cavity: f64,
+    /// The largest total of the line's own cavities (m³).
+    largest_line_cavity: f64,
 }
 
-fn run<L: TlmLine>(name: &'static str, line: L, floor: bool, h: f64) -> Run {
+fn run<L: TlmLine>(
+    name: &'static str,
+    line: L,
+    line_cavity: fn(&L) -> f64,
+    floor: bool,
+    h: f64,
+) -> Run {
     let [_, c2] = line.wave_variables();
     let mut valve = TlmValve::new(
         &PoppetValve::EXAMPLE,
@@ -52,8 +60,9 @@ fn run<L: TlmLine>(name: &'static str, line: L, floor: bool, h: f64) -> Run {
     valve.fmu.initialize(0.0).expect("initialize");
     let mut c = LineCircuit::new(Tank::new(TANK).expect("tank"), line, valve, h).expect("circuit");
     let mut samples = Vec::new();
-    let mut largest_cavity = 0.0f64;
+    let (mut largest_cavity, mut largest_line_cavity) = (0.0f64, 0.0f64);
     c.run_until(T_END, |c| {
+        largest_line_cavity = largest_line_cavity.max(line_cavity(&c.line));
         let fmu = &c.downstream.fmu;
         samples.push((c.time(), c.ports()[1].pressure, c.downstream.lift()));
         largest_cavity = largest_cavity.max(fmu.get_real(SiVar::CavityVolume).unwrap_or(0.0));
@@ -64,6 +73,7 @@ fn run<L: TlmLine>(name: &'static str, line: L, floor: bool, h: f64) -> Run {
         samples,
         impacts: c.downstream.impacts(),
         largest_cavity,
+        largest_line_cavity,
     }
 }
 
@@ -90,11 +100,13 @@ fn main() {
     };
     let lossless = || Line::new(line, TANK, 0.0).expect("line");
     let real = |enabled| MocLine::new(moc(enabled), TANK, 0.0).expect("MOC line");
+    let none = |_: &Line| 0.0;
+    let cavities = |l: &MocLine| l.cavity_volume();
     let runs = [
-        run("ideal pipe", lossless(), false, h),
-        run("unsteady friction", real(false), false, h),
-        run("ideal pipe + DVCM", lossless(), true, h),
-        run("unsteady friction + DVCM", real(true), true, h),
+        run("ideal pipe", lossless(), none, false, h),
+        run("unsteady friction", real(false), cavities, false, h),
+        run("ideal pipe + DVCM", lossless(), none, true, h),
+        run("unsteady friction + DVCM", real(true), cavities, true, h),
     ];
     for r in &runs {
         let (lo, hi) = r
@@ -107,12 +119,13 @@ fn main() {
         let lift_hi = late.iter().map(|s| s.2).fold(0.0, f64::max);
         println!(
             "{:>26}: valve pressure {:.2} … {:.2} bar, {} impacts in {T_END} s, largest valve \
-             cavity {:.3e} m³, lift up to {:.3} mm in 0.2–0.3 s",
+             cavity {:.3e} m³, line cavities up to {:.3e} m³, lift up to {:.3} mm in 0.2–0.3 s",
             r.name,
             lo / 1e5,
             hi / 1e5,
             r.impacts,
             r.largest_cavity,
+            r.largest_line_cavity,
             lift_hi * 1e3
         );
     }
