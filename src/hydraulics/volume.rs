@@ -70,6 +70,16 @@ pub struct PumpedVolume {
     cavity: f64,
 }
 
+/// When a cavity of `volume` (m³) growing at `growth` (m³/s) closes: never if it does not
+/// shrink.
+fn closing_time(volume: f64, growth: f64) -> f64 {
+    if growth < 0.0 {
+        volume / -growth
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// The pressure along a liquid stretch of `s` seconds from `p0`, relaxing towards `target`
 /// with time constant `tau`: its end value and its mean.
 fn relax(p0: f64, target: f64, tau: f64, s: f64) -> (f64, f64) {
@@ -162,11 +172,7 @@ impl PumpedVolume {
         let mut cavity = 0.0;
         if self.cavity > 0.0 {
             // At the floor: the cavity grows, or closes at t* and the pressure rises from there.
-            let closes = if growth < 0.0 {
-                self.cavity / -growth
-            } else {
-                f64::INFINITY
-            };
+            let closes = closing_time(self.cavity, growth);
             if closes >= h {
                 pressure = self.floor;
                 cavity = self.cavity + growth * h;
@@ -198,11 +204,7 @@ impl PumpedVolume {
         // The cavity's growth rate at the floor, q_out − Q = (floor − p∞)/Zc.
         let growth = (floor - target) / zc;
         if self.cavity > 0.0 {
-            let closes = if growth < 0.0 {
-                self.cavity / -growth
-            } else {
-                f64::INFINITY
-            };
+            let closes = closing_time(self.cavity, growth);
             if closes >= h {
                 return (floor, self.cavity + growth * h, floor);
             }
