@@ -85,6 +85,11 @@ pub enum SiVar {
     StopImpactCount,
     StopBypassCount,
     StopReleaseCount,
+    // Column separation at the TLM valve's port (rows from `super::cavitation_rows`).
+    CavitationSwitch,
+    VapourPressure,
+    OutletPressure,
+    CavityVolume,
 }
 
 const EX: PoppetValve = PoppetValve::EXAMPLE;

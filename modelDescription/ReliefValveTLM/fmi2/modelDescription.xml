@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ReliefValveTLM" guid="{fa460cfd-637f-73e4-270b-ce7eea6fca7c}" description="Direct spring-loaded relief valve at the end of a transmission line (SI; Co-Simulation, wave variable and impedance held over a step): port pressure and valve flow out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ReliefValveTLM" guid="{cef0ece6-6bea-0b83-2bb7-e9ccef2a08cc}" description="Direct spring-loaded relief valve at the end of a transmission line (SI; Co-Simulation, wave variable and impedance held over a step): port pressure and valve flow out" version="0.1.0" generationTool="relief_valve 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ReliefValveTLM" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -64,6 +64,12 @@
       <Enumeration>
         <Item name="off" value="0" description="the feature is absent (its value parameters are kept but unused)"/>
         <Item name="on" value="1" description="the feature is present, with its value parameters"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Cavitation" description="column separation at the vapour pressure (DVCM)">
+      <Enumeration>
+        <Item name="off" value="0" description="the ideal liquid: pressure may fall without bound"/>
+        <Item name="on" value="1" description="pressure floored at vapour_pressure - outlet_pressure (gauge), vapour cavities take up the flow"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -184,10 +190,22 @@
     <ScalarVariable name="mean_pressure" valueReference="57" description="mean port pressure over the last step, c - Zc*mean_flow (exact: c and Zc are held)" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
+    <ScalarVariable name="cavitation" valueReference="94" description="column separation at the valve&apos;s inlet: off (the plug feels max(p, 0), the line p = c), or on (one pressure for plug and line, floored at vapour_pressure - outlet_pressure, a vapour cavity taking up the flow)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Cavitation" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="vapour_pressure" valueReference="95" description="vapour pressure of the liquid, absolute (&gt;= 0, &lt; outlet_pressure)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="2339.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="outlet_pressure" valueReference="96" description="absolute pressure that the gauge pressures count from (&gt; vapour_pressure)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="101325"/>
+    </ScalarVariable>
+    <ScalarVariable name="cavity_volume" valueReference="97" description="vapour cavity at the valve&apos;s inlet after the last step" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m3"/>
+    </ScalarVariable>
     <ScalarVariable name="vented_volume" valueReference="55" description="volume vented since initialization, the integral of valve_flow" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3" displayUnit="l"/>
     </ScalarVariable>
-    <ScalarVariable name="mean_flow" valueReference="56" description="mean of valve_flow over the last communication step (valve_flow before the first)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="mean_flow" valueReference="56" description="mean of valve_flow over the last communication step (valve_flow before the first); at a TLM port with cavitation on, the mean flow out of the line: plus the vapour cavity&apos;s refilling, less its growth" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s" displayUnit="l/min"/>
     </ScalarVariable>
     <ScalarVariable name="lift" valueReference="40" description="plug lift x above the seat (&gt;= 0)" causality="output" variability="continuous" initial="exact">
@@ -229,23 +247,24 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="34" dependencies="32 33 39"/>
-      <Unknown index="35" dependencies="32 33 39"/>
+      <Unknown index="34" dependencies="32 33 43"/>
+      <Unknown index="35" dependencies="32 33 43"/>
       <Unknown index="36" dependencies=""/>
-      <Unknown index="37" dependencies=""/>
-      <Unknown index="38" dependencies=""/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies=""/>
+      <Unknown index="42" dependencies=""/>
       <Unknown index="43"/>
       <Unknown index="44"/>
-      <Unknown index="45" dependencies=""/>
-      <Unknown index="46" dependencies=""/>
-      <Unknown index="47" dependencies=""/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
       <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
+      <Unknown index="49" dependencies=""/>
+      <Unknown index="50" dependencies=""/>
+      <Unknown index="51" dependencies=""/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="13"/>
@@ -260,18 +279,19 @@
       <Unknown index="34"/>
       <Unknown index="35"/>
       <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
+      <Unknown index="40"/>
       <Unknown index="41"/>
       <Unknown index="42"/>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
       <Unknown index="45"/>
       <Unknown index="46"/>
       <Unknown index="47"/>
       <Unknown index="48"/>
       <Unknown index="49"/>
       <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
