@@ -2,10 +2,10 @@
 //! the dimensionless valve it runs as, and a real valve's static characteristic in SI (as
 //! `valve characteristic` writes it).
 //!
-//! The keys and their defaults are those of the `valve` command's parameter file
-//! (src/bin/valve/common.rs `SiFile`, which lives in the binary; the two lists must stay the
-//! same until it moves into the library). TOML is parsed here, and a Python dict arrives as
-//! JSON, so both go through the same checks.
+//! The keys, their defaults and their checks are the library's valve file
+//! ([`relief_valve::hydraulics::valve_file::SiFile`], that of the `valve` command's
+//! `--params`): TOML is parsed there, and a Python dict arrives as JSON, so both go through the
+//! same checks and messages.
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -14,106 +14,13 @@ use relief_valve::analysis::equilibrium::{
     characteristic_at_lift, shaped_equilibrium, shaped_equilibrium_point,
 };
 use relief_valve::hydraulics::scaling::to_dimensionless_valve;
-use relief_valve::hydraulics::si_params::{SiShape, validate_pump_flow};
-use relief_valve::hydraulics::{PoppetValve, Scales, VolumeValve};
-use relief_valve::model::{ReliefValve, State};
+use relief_valve::hydraulics::si_params::validate_pump_flow;
+use relief_valve::hydraulics::valve_file::{Format, SiFile};
+use relief_valve::hydraulics::{Scales, VolumeValve};
+use relief_valve::model::ReliefValve;
 
 fn invalid(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
-}
-
-/// The keys of an SI parameter file.
-#[derive(Debug, Clone, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SiIn {
-    mass: f64,
-    stiffness: f64,
-    damping: f64,
-    set_pressure: f64,
-    seat_diameter: f64,
-    discharge_coefficient: f64,
-    density: f64,
-    bulk_modulus: f64,
-    volume: f64,
-    pump_flow: f64,
-    restitution: Option<f64>,
-    bypass_tolerance: Option<f64>,
-    lift: Option<f64>,
-    velocity: Option<f64>,
-    pressure: Option<f64>,
-    max_lift: Option<f64>,
-    stop_restitution: Option<f64>,
-    area_coefficients: Option<[f64; 3]>,
-    area_cap: Option<f64>,
-    discharge_coefficients: Option<[f64; 2]>,
-}
-
-impl SiIn {
-    fn parse(text: &str, json: bool) -> Result<Self, String> {
-        if json {
-            serde_json::from_str(text).map_err(|e| e.to_string())
-        } else {
-            toml::from_str(text).map_err(|e| e.to_string())
-        }
-    }
-
-    fn volume_valve(&self) -> PyResult<(VolumeValve, f64)> {
-        let thesis = SiShape::THESIS;
-        let vv = VolumeValve {
-            valve: PoppetValve {
-                mass: self.mass,
-                stiffness: self.stiffness,
-                damping: self.damping,
-                set_pressure: self.set_pressure,
-                seat_diameter: self.seat_diameter,
-                discharge_coefficient: self.discharge_coefficient,
-                density: self.density,
-                restitution: self.restitution.unwrap_or(PoppetValve::EXAMPLE.restitution),
-                bypass_tolerance: self
-                    .bypass_tolerance
-                    .unwrap_or(PoppetValve::EXAMPLE.bypass_tolerance),
-                shape: SiShape {
-                    max_lift: self.max_lift.unwrap_or(thesis.max_lift),
-                    stop_restitution: self.stop_restitution.unwrap_or(thesis.stop_restitution),
-                    area_coefficients: self.area_coefficients.unwrap_or(thesis.area_coefficients),
-                    area_cap: self.area_cap.unwrap_or(thesis.area_cap),
-                    discharge_coefficients: self
-                        .discharge_coefficients
-                        .unwrap_or(thesis.discharge_coefficients),
-                },
-            },
-            bulk_modulus: self.bulk_modulus,
-            volume: self.volume,
-        };
-        vv.validate().map_err(invalid)?;
-        validate_pump_flow(self.pump_flow).map_err(invalid)?;
-        Ok((vv, self.pump_flow))
-    }
-
-    /// The initial state in model units, as `valve simulate --params` takes it: the release
-    /// state `(0, 0, δ)` exactly when no pressure is given.
-    fn initial(&self, valve: &ReliefValve, scales: &Scales) -> PyResult<(f64, f64, f64)> {
-        let check = |name: &str, value: f64, unit: &str, ok: bool| {
-            if value.is_finite() && ok {
-                Ok(())
-            } else {
-                Err(invalid(format!(
-                    "{name} = {value} {unit} is outside its domain"
-                )))
-            }
-        };
-        let (x, v) = (self.lift.unwrap_or(0.0), self.velocity.unwrap_or(0.0));
-        check("lift", x, "m", x >= 0.0)?;
-        check("velocity", v, "m/s", true)?;
-        let y3 = match self.pressure {
-            Some(p) => {
-                check("pressure", p, "Pa", p >= 0.0)?;
-                p / scales.p_ref
-            }
-            None => valve.params.delta,
-        };
-        Ok((x / scales.x_ref, v / scales.v_ref(), y3))
-    }
 }
 
 /// The dimensionless valve of an SI parameter file (`text`, TOML or JSON), its scales and its
@@ -127,14 +34,15 @@ pub struct SiValve {
 
 impl SiValve {
     pub fn read(text: &str, json: bool) -> PyResult<Self> {
-        let file = SiIn::parse(text, json).map_err(invalid)?;
-        let (vv, pump_flow) = file.volume_valve()?;
+        let format = if json { Format::Json } else { Format::Toml };
+        let file = SiFile::parse(text, format).map_err(invalid)?;
+        let (vv, pump_flow) = file.volume_valve().map_err(invalid)?;
         let (valve, scales) = to_dimensionless_valve(&vv, pump_flow).map_err(invalid)?;
-        let initial = file.initial(&valve, &scales)?;
+        let start = file.initial_state(&valve, &scales).map_err(invalid)?;
         // The state is checked as the simulator will (a lift past the stop, say), here.
-        let (l, v, p) = initial;
-        relief_valve::sim::HybridModel::check_state(&valve, &State::<3>::new(l, v, p))
+        relief_valve::sim::HybridModel::check_state(&valve, &start)
             .map_err(|e| invalid(format!("initial state: {e}")))?;
+        let initial = (start[0], start[1], start[2]);
         Ok(Self {
             valve,
             scales,

@@ -9,7 +9,9 @@ use std::path::{Path, PathBuf};
 use serde::de::DeserializeOwned;
 
 use super::si_params::{SiError, SiShape};
-use super::{PoppetValve, VolumeValve};
+use super::{PoppetValve, Scales, VolumeValve};
+use crate::limits::readable;
+use crate::model::{ReliefValve, State};
 
 /// Why a parameter file could not be read: the file itself, or its text (a key unknown,
 /// missing or of the wrong type, as the parser words it).
@@ -30,16 +32,40 @@ pub fn read_parameters<T: DeserializeOwned>(path: &Path) -> Result<T, FileError>
         path: path.to_owned(),
         source,
     })?;
-    let json = path.extension().is_some_and(|e| e == "json");
-    let parsed = if json {
-        serde_json::from_str(&text).map_err(|e| e.to_string())
+    let format = if path.extension().is_some_and(|e| e == "json") {
+        Format::Json
     } else {
-        toml::from_str(&text).map_err(|e| e.to_string())
+        Format::Toml
     };
-    parsed.map_err(|message| FileError::Parse {
+    parse_parameters(&text, format).map_err(|message| FileError::Parse {
         path: path.to_owned(),
         message,
     })
+}
+
+/// The two texts a parameter file may be written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Toml,
+    Json,
+}
+
+/// Parses a parameter file's text (one without a file: the Python package's string, or its
+/// dict as JSON); the error is the parser's message.
+pub fn parse_parameters<T: DeserializeOwned>(text: &str, format: Format) -> Result<T, String> {
+    match format {
+        Format::Json => serde_json::from_str(text).map_err(|e| e.to_string()),
+        Format::Toml => toml::from_str(text).map_err(|e| e.to_string()),
+    }
+}
+
+/// An initial lift, velocity or pressure of the file outside its domain.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{name} = {} {unit} is outside its domain", readable(*value))]
+pub struct InitialStateError {
+    pub name: &'static str,
+    pub value: f64,
+    pub unit: &'static str,
 }
 
 /// An SI parameter file (hydraulics.md §1): TOML, or JSON when the name ends in `.json`.
@@ -107,6 +133,40 @@ fn default_bypass_tolerance() -> f64 {
 impl SiFile {
     pub fn read(path: &Path) -> Result<Self, FileError> {
         read_parameters(path)
+    }
+
+    /// The file's text, without a file (the Python package's); the error is the parser's.
+    pub fn parse(text: &str, format: Format) -> Result<Self, String> {
+        parse_parameters(text, format)
+    }
+
+    /// The initial state in model units of `valve` (the file's, scaled by `scales`): the
+    /// file's lift (m), velocity (m/s) and pressure (Pa), each absent one the release state's.
+    /// Without a pressure it is δ exactly: p_set/p_ref may round a hair below δ, which would
+    /// start in stick.
+    pub fn initial_state(
+        &self,
+        valve: &ReliefValve,
+        scales: &Scales,
+    ) -> Result<State<3>, InitialStateError> {
+        let check = |name, value: f64, unit, ok: bool| {
+            if value.is_finite() && ok {
+                Ok(())
+            } else {
+                Err(InitialStateError { name, value, unit })
+            }
+        };
+        let (x, v) = (self.lift.unwrap_or(0.0), self.velocity.unwrap_or(0.0));
+        check("lift", x, "m", x >= 0.0)?;
+        check("velocity", v, "m/s", true)?;
+        let y3 = match self.pressure {
+            Some(p) => {
+                check("pressure", p, "Pa", p >= 0.0)?;
+                p / scales.p_ref
+            }
+            None => valve.params.delta,
+        };
+        Ok(State::<3>::new(x / scales.x_ref, v / scales.v_ref(), y3))
     }
 
     /// The real valve's shape of the file's keys, each absent one the thesis valve's.

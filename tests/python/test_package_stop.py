@@ -184,6 +184,9 @@ def test_the_characteristic_equals_the_command_s(tmp_path):
         ("area_coefficients", [-1.5, 0.0, 0.0], "area_coefficients = -0.5 1"),
         ("area_cap", 0.9, "area_cap = 0.9 1"),
         ("discharge_coefficients", [-0.8, 0.0], "discharge_coefficients"),
+        # The initial state is the library's check too: its numbers read as the command's.
+        ("lift", -1e-9, r"lift = -1e-9 m is outside its domain$"),
+        ("pressure", -1e7, r"pressure = -1e7 Pa is outside its domain$"),
     ],
 )
 def test_bad_shapes_in_a_file_are_refused_with_parameter_and_unit(tmp_path, key, value, needle):

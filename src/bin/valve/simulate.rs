@@ -186,30 +186,9 @@ fn si_simulator(
     let file = SiFile::read(path)?;
     let (vv, pump_flow) = file.volume_valve()?;
     let (valve, scales) = to_dimensionless_valve(&vv, pump_flow)?;
-    let params = valve.params;
-    let unit = |name: &str, value: f64, unit: &str, ok: bool| {
-        if value.is_finite() && ok {
-            Ok(())
-        } else {
-            Err(CliError(format!(
-                "{name} = {} {unit} is outside its domain",
-                readable(value)
-            )))
-        }
-    };
-    let (x, v) = (file.lift.unwrap_or(0.0), file.velocity.unwrap_or(0.0));
-    unit("lift", x, "m", x >= 0.0)?;
-    unit("velocity", v, "m/s", true)?;
-    // Without a pressure, the release state (0, 0, δ) exactly: p_set/p_ref may round a hair
-    // below δ, which would start in stick.
-    let y3 = match file.pressure {
-        Some(p) => {
-            unit("pressure", p, "Pa", p >= 0.0)?;
-            p / scales.p_ref
-        }
-        None => params.delta,
-    };
-    let start = State::<3>::new(x / scales.x_ref, v / scales.v_ref(), y3);
+    let start = file
+        .initial_state(&valve, &scales)
+        .map_err(|e| CliError(e.to_string()))?;
     let sim = Simulator::new(valve, 0.0, start, solver.options()?)?;
     Ok((sim, Units::Si(scales)))
 }
