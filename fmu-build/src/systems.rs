@@ -187,7 +187,14 @@ mod tests {
         let e = enumerations(&parts).unwrap();
         assert_eq!(e.len(), 1);
         assert_eq!(e[0].name, "Mode");
-        assert_eq!(e[0].items, [("flight".into(), 0), ("stick".into(), 1)]);
+        // The FMU's own Mode type, item for item (the lift stop's `at_stop` included).
+        let mode: Vec<(String, i64)> = relief_valve::components::units::MODE
+            .items
+            .iter()
+            .map(|item| (item.name.to_string(), item.value))
+            .collect();
+        assert_eq!(mode.len(), 3);
+        assert_eq!(e[0].items, mode);
         let without = [Part::new("a", "ReliefValveTLM", &["impact_count"])];
         assert!(enumerations(&without).unwrap().is_empty());
     }
