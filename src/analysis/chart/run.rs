@@ -27,7 +27,8 @@
 //!   steady is flutter when the amplitude is at least `flutter_amplitude` of the equilibrium
 //!   lift and stable otherwise; an amplitude below `rest_amplitude` of the lift is stable, and
 //!   so is a last quarter without returns whose lift stays within `flutter_amplitude` of the
-//!   equilibrium's (settling from one side).
+//!   equilibrium's, or stays on one side of it and comes closer at the quarter's start, middle
+//!   and end (settling from one side).
 //! - a run that failed, or that stopped oscillating away from the equilibrium, is
 //!   [`RegimeClass::Unresolved`] with the reason.
 //!
@@ -340,6 +341,8 @@ struct Record {
     impacts_late: u64,
     /// The lift's lowest and highest sample of the last quarter.
     last_quarter: [f64; 2],
+    /// The lift at the start of the last quarter, at its middle, and at the end.
+    quarter_marks: [f64; 3],
 }
 
 /// The vertex value of the parabola through three equally spaced samples.
@@ -364,6 +367,7 @@ fn record(mut circuit: Circuit, section: f64, t_end: f64) -> Result<Record, Stri
     let mut impacts_at_return = impacts_now(&circuit);
     let mut impacts_half = None;
     let mut last_quarter = [f64::INFINITY, f64::NEG_INFINITY];
+    let mut quarter_marks = [f64::NAN; 3];
     while circuit.time() < t_end * (1.0 - 1e-12) {
         circuit.step().map_err(|e| e.to_string())?;
         let t = circuit.time();
@@ -376,7 +380,14 @@ fn record(mut circuit: Circuit, section: f64, t_end: f64) -> Result<Record, Stri
         }
         if t >= 0.75 * t_end {
             last_quarter = [last_quarter[0].min(x[2]), last_quarter[1].max(x[2])];
+            if quarter_marks[0].is_nan() {
+                quarter_marks[0] = x[2];
+            }
         }
+        if t >= 0.875 * t_end && quarter_marks[1].is_nan() {
+            quarter_marks[1] = x[2];
+        }
+        quarter_marks[2] = x[2];
         if x[1] >= x[0] && x[1] > x[2] {
             peak = peak.max(vertex(x[0], x[1], x[2]).max(x[1]));
         }
@@ -403,6 +414,7 @@ fn record(mut circuit: Circuit, section: f64, t_end: f64) -> Result<Record, Stri
         returns,
         impacts_late: end - impacts_half.unwrap_or(end),
         last_quarter,
+        quarter_marks,
     })
 }
 
@@ -498,7 +510,12 @@ fn classify(rec: &Record, options: &RunOptions, lift: f64, x_max: f64, t_end: f6
         (rec.last_quarter[1] - lift).abs() <= tol * scale
             && (rec.last_quarter[0] - lift).abs() <= tol * scale
     };
-    if fourth.is_empty() && near(options.flutter_amplitude) {
+    // Or it approaches the equilibrium's from one side, closer at each mark of the last
+    // quarter (a slow real mode, or the tail of a decaying cycle offset from it).
+    let one_side = (rec.last_quarter[0] - lift).signum() == (rec.last_quarter[1] - lift).signum();
+    let [d0, d1, d2] = rec.quarter_marks.map(|x| (x - lift).abs());
+    let approaching = one_side && d2 < d1 && d1 < d0;
+    if fourth.is_empty() && (near(options.flutter_amplitude) || approaching) {
         out.class = RegimeClass::Stable;
         return out;
     }
