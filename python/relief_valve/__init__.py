@@ -58,6 +58,7 @@ from ._analysis import (
 )
 from ._fmu import fmu_path
 from ._si import MAX_CHARACTERISTIC_POINTS, SI_KEYS, SiValve, characteristic, si_valve
+from ._chart import MAX_CHART_AXIS, StabilityChart, chart
 from ._maps import REGIME_KINDS, SI_AXES, RegimeMap, SiRegimeMap, regime_chunk, regime_map, si_regime_map
 from ._options import MAX_POINTS_UNFORCED, THESIS_SECTION, Params, RegimeOptions, Solver
 
@@ -104,5 +105,8 @@ __all__ = [
     "SiRegimeMap",
     "si_regime_map",
     "SI_AXES",
+    "chart",
+    "StabilityChart",
+    "MAX_CHART_AXIS",
     "fmu_path",
 ]

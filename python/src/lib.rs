@@ -11,6 +11,7 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::todo)
 )]
 
+mod chart;
 mod convert;
 mod maps_si;
 mod si;
@@ -798,5 +799,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(regime_map_csv, m)?)?;
     m.add_function(wrap_pyfunction!(regime_map_svg, m)?)?;
     maps_si::register(m)?;
+    chart::register(m)?;
     Ok(())
 }

@@ -25,6 +25,11 @@ TYPE = rv.ArgumentTypeError
 # A small SI map of the §6 valve (4 points).
 SI_SMALL = (("flow", 0.01, 0.02, 2), ("set_pressure", 2.5e5, 3e5, 2))
 
+# A small stability chart of the worked-example valve on the 20 mm steel pipe (4 points).
+CHART_VALVE = rv.si_valve(pathlib.Path(__file__).resolve().parents[2] / "examples" / "valve-si.toml")
+CHART_PIPE = pathlib.Path(__file__).resolve().parents[2] / "examples" / "pipe-steel-20mm.toml"
+CHART_SMALL = ((0.001, 0.002, 2), (2.0, 4.0, 2))
+
 # A small map, cheap to compute (12 points, a few returns each), for the methods of RegimeMap.
 SMALL = dict(x=("q", 0.016, 0.024, 4), y=("delta", 9.5, 10.5, 3), options=rv.RegimeOptions(transient=4, samples=4, max_period=2))
 
@@ -153,6 +158,27 @@ ARGUMENTS = [
      [(v, TYPE, r"must be a distributed\.Client") for v in (None, 1, "tcp://127.0.0.1:8786", object())]),
     ("si_regime_map", "force", lambda v: rv.si_regime_map(S6_VALVE, *SI_SMALL, force=v), FLAG),
     ("si_regime_map", "progress", lambda v: rv.si_regime_map(S6_VALVE, *SI_SMALL, progress=v), CALLBACK),
+    # The stability chart (issue 19): every argument refused before any point is simulated.
+    ("chart", "valve", lambda v: rv.chart(v, CHART_PIPE, *CHART_SMALL), object_kind("SiValve")),
+    ("chart", "pipe", lambda v: rv.chart(CHART_VALVE, v, *CHART_SMALL),
+     [(v, TYPE, r"must be a file path") for v in (None, 1, b"x", 2.5)]
+     + [({"length": v}, ValueError, r"(?i)nan|inf") for v in NON_FINITE]
+     + [({"length": "x", 3: 1.0}, TYPE, r"pipe key must be a str")]),
+    ("chart", "flows", lambda v: rv.chart(CHART_VALVE, CHART_PIPE, (v, 0.002, 2), CHART_SMALL[1]), real_kind()),
+    ("chart", "lengths", lambda v: rv.chart(CHART_VALVE, CHART_PIPE, CHART_SMALL[0], (2.0, 4.0, v)),
+     count_kind(2, rv.MAX_CHART_AXIS)),
+    ("chart", "rated_flow", lambda v: rv.chart(CHART_VALVE, CHART_PIPE, *CHART_SMALL, rated_flow=v),
+     [c for c in real_kind() if c[0] is not None] + [(0.0, ValueError, r"rated_flow > 0")]),
+    ("chart", "kick", lambda v: rv.chart(CHART_VALVE, CHART_PIPE, *CHART_SMALL, kick=v), real_kind()),
+    ("chart", "steps_per_delay", lambda v: rv.chart(CHART_VALVE, CHART_PIPE, *CHART_SMALL, steps_per_delay=v),
+     count_kind(2, 10_000)),
+    ("chart", "cycles", lambda v: rv.chart(CHART_VALVE, CHART_PIPE, *CHART_SMALL, cycles=v), real_kind()),
+    ("chart", "hopf", lambda v: rv.chart(CHART_VALVE, CHART_PIPE, *CHART_SMALL, hopf=v), FLAG),
+    ("chart", "backend", lambda v: rv.chart(CHART_VALVE, CHART_PIPE, *CHART_SMALL, backend=v), text_kind(["Dask", "spark"])),
+    ("chart", "client", lambda v: rv.chart(CHART_VALVE, CHART_PIPE, *CHART_SMALL, backend="dask", client=v),
+     [(v, TYPE, r"must be a distributed\.Client") for v in (None, 1, "tcp://127.0.0.1:8786", object())]),
+    ("chart", "force", lambda v: rv.chart(CHART_VALVE, CHART_PIPE, *CHART_SMALL, force=v), FLAG),
+    ("chart", "progress", lambda v: rv.chart(CHART_VALVE, CHART_PIPE, *CHART_SMALL, progress=v), CALLBACK),
     ("fmu_path", "fmi_version", lambda v: rv.fmu_path(v), count_kind(2, 3) + [(True, TYPE, "must be an integer")]),
     ("fmu_path", "model", lambda v: rv.fmu_path(2, v), [(v, TYPE, r"must be a str, not") for v in (None, 1, b"x")]),
 ] + [
@@ -455,9 +481,9 @@ def test_numbers_in_messages_are_short():
 CONSTANTS = {"__version__", "THESIS_SECTION", "MAX_POINTS_UNFORCED", "EVENT_KINDS", "REGIME_KINDS", "MAX_TIME",
              "MAX_ROWS", "MAX_RETURNS", "MAX_REGIME_SAMPLES", "MAX_RETURNS_ONE_MACHINE", "MAX_RETURNS_CLUSTER",
              "MAX_MAP_POINTS", "MAX_DPI", "MODES", "SURFACES", "SI_KEYS", "MAX_CHARACTERISTIC_POINTS",
-             "SI_AXES"}
+             "SI_AXES", "MAX_CHART_AXIS"}
 # Results the package returns (plain records it builds), and its exception.
-RESULTS = {"Trajectory", "Bifurcation", "Regime", "ArgumentTypeError", "SiValve"}
+RESULTS = {"Trajectory", "Bifurcation", "Regime", "ArgumentTypeError", "SiValve", "StabilityChart"}
 # RegimeMap's fields are checked as a whole (test_a_regime_map_checks_its_arrays_and_spec_when_built).
 BUILT_AS_A_WHOLE = {"RegimeMap", "SiRegimeMap"}
 
