@@ -11,6 +11,7 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::todo)
 )]
 
+mod cancel;
 mod convert;
 mod maps_si;
 mod si;
@@ -18,8 +19,6 @@ mod si;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use relief_valve::analysis::bifurcation::{Sweep, sweep};
 use relief_valve::analysis::border::find_border;
@@ -27,10 +26,9 @@ use relief_valve::analysis::equilibrium::shaped_equilibrium;
 use relief_valve::analysis::orbit::measure_orbit;
 use relief_valve::analysis::plot::{Series, render_category_map};
 use relief_valve::analysis::poincare::{ReturnOptions, THESIS_SECTION, poincare as section_points};
-use relief_valve::analysis::regime::{Regime, RegimeKind, RegimeOptions, classify};
+use relief_valve::analysis::regime::{RegimeKind, RegimeOptions, classify};
 use relief_valve::analysis::regime_map::{
-    COLOURS, MAX_POINTS_UNFORCED, RegimePlane, ValvePlane, check_map, complete_chatter_edge,
-    figure, map_chunk, regime_map as rayon_map, to_csv,
+    COLOURS, MAX_POINTS_UNFORCED, check_map, complete_chatter_edge, figure, map_chunk, to_csv,
 };
 use relief_valve::model::hybrid_model::Side;
 use relief_valve::model::{LIFT, PRESSURE, ReliefValve, State, VELOCITY, ValveParams, ValveShape};
@@ -648,34 +646,6 @@ fn chunk_ranges(points: usize) -> Vec<(usize, usize)> {
         .collect()
 }
 
-/// A plane whose points are skipped once the map is cancelled (its progress callback raised):
-/// their placeholder regimes are never returned.
-struct Cancellable<'a> {
-    plane: &'a ValvePlane,
-    cancelled: &'a AtomicBool,
-}
-
-impl RegimePlane for Cancellable<'_> {
-    fn check(&self, x: f64, y: f64) -> Result<(), relief_valve::analysis::poincare::AnalysisError> {
-        self.plane.check(x, y)
-    }
-
-    fn classify(&self, x: f64, y: f64) -> Regime {
-        if self.cancelled.load(Ordering::Relaxed) {
-            Regime {
-                kind: RegimeKind::Unresolved,
-                period: None,
-                impacts: 0,
-                stop_impacts: 0,
-                distinct_points: 0,
-                error: None,
-            }
-        } else {
-            self.plane.classify(x, y)
-        }
-    }
-}
-
 /// The whole map on all cores (rayon); `progress(points_done)` is called after each chunk. An
 /// exception the callback raises ends the map (the chunks not yet started are skipped) and
 /// is raised here.
@@ -688,37 +658,7 @@ fn regime_map<'py>(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyList>> {
     let (plane, grid) = spec.build()?;
-    let done = AtomicUsize::new(0);
-    let cancelled = AtomicBool::new(false);
-    let failure: Mutex<Option<PyErr>> = Mutex::new(None);
-    let report = |n: usize| {
-        let total = done.fetch_add(n, Ordering::Relaxed) + n;
-        let Some(f) = &progress else { return };
-        // The test and the store are made holding the GIL, which serializes the callback's
-        // calls: a chunk that finished while another chunk's call was raising sees the flag
-        // and does not call again.
-        Python::attach(|py| {
-            if cancelled.load(Ordering::SeqCst) {
-                return;
-            }
-            if let Err(e) = f.call1(py, (total,)) {
-                cancelled.store(true, Ordering::SeqCst);
-                if let Ok(mut first) = failure.lock() {
-                    first.get_or_insert(e);
-                }
-            }
-        });
-    };
-    let cancellable = Cancellable {
-        plane: &plane,
-        cancelled: &cancelled,
-    };
-    let regimes = py
-        .detach(|| rayon_map(&cancellable, &grid, force, &report))
-        .map_err(invalid)?;
-    if let Some(e) = failure.into_inner().ok().flatten() {
-        return Err(e);
-    }
+    let regimes = crate::cancel::map_with_progress(py, &plane, &grid, force, progress)?;
     Columns::regimes(&regimes).into_py(py)
 }
 

@@ -9,15 +9,11 @@
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use relief_valve::analysis::plot::render_category_map;
-use relief_valve::analysis::poincare::AnalysisError;
-use relief_valve::analysis::regime::{Regime, RegimeKind};
+use relief_valve::analysis::regime::Regime;
 use relief_valve::analysis::regime_map::{
-    Axis, Grid, RegimePlane, SiAxis, SiPlane, check_map, figure_si, map_chunk, regime_map,
-    to_csv_si,
+    Axis, Grid, SiAxis, SiPlane, check_map, figure_si, map_chunk, to_csv_si,
 };
 use relief_valve::hydraulics::valve_file::SiFile;
 
@@ -149,34 +145,6 @@ fn si_regime_chunk<'py>(
     columns(&regimes).into_py(py)
 }
 
-/// A plane whose points are skipped once the map is cancelled; their placeholders are never
-/// returned.
-struct Cancellable<'a> {
-    plane: &'a SiPlane,
-    cancelled: &'a AtomicBool,
-}
-
-impl RegimePlane for Cancellable<'_> {
-    fn check(&self, x: f64, y: f64) -> Result<(), AnalysisError> {
-        self.plane.check(x, y)
-    }
-
-    fn classify(&self, x: f64, y: f64) -> Regime {
-        if self.cancelled.load(Ordering::Relaxed) {
-            Regime {
-                kind: RegimeKind::Unresolved,
-                period: None,
-                impacts: 0,
-                stop_impacts: 0,
-                distinct_points: 0,
-                error: None,
-            }
-        } else {
-            self.plane.classify(x, y)
-        }
-    }
-}
-
 /// The whole SI map on all cores (rayon); `progress(points_done)` after each chunk, an
 /// exception it raises ending the map and raised here (as `regime_map`).
 #[pyfunction]
@@ -188,35 +156,7 @@ fn si_regime_map<'py>(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyList>> {
     let (plane, grid) = spec.build()?;
-    let done = AtomicUsize::new(0);
-    let cancelled = AtomicBool::new(false);
-    let failure: Mutex<Option<PyErr>> = Mutex::new(None);
-    let report = |n: usize| {
-        let total = done.fetch_add(n, Ordering::Relaxed) + n;
-        let Some(f) = &progress else { return };
-        // Test and store under the GIL, which serializes the callback's calls.
-        Python::attach(|py| {
-            if cancelled.load(Ordering::SeqCst) {
-                return;
-            }
-            if let Err(e) = f.call1(py, (total,)) {
-                cancelled.store(true, Ordering::SeqCst);
-                if let Ok(mut first) = failure.lock() {
-                    first.get_or_insert(e);
-                }
-            }
-        });
-    };
-    let cancellable = Cancellable {
-        plane: &plane,
-        cancelled: &cancelled,
-    };
-    let regimes = py
-        .detach(|| regime_map(&cancellable, &grid, force, &report))
-        .map_err(invalid)?;
-    if let Some(e) = failure.into_inner().ok().flatten() {
-        return Err(e);
-    }
+    let regimes = crate::cancel::map_with_progress(py, &plane, &grid, force, progress)?;
     columns(&regimes).into_py(py)
 }
 
