@@ -429,34 +429,12 @@ def regime_map(
     locally or ``MAX_RETURNS_CLUSTER`` on a cluster; a client or ``force`` where they have no
     effect) raises ``ValueError`` before any point is simulated.
     """
-    import time
-
     spec = _spec(x, y, params, solver, options)
     backend = _args.text("backend", backend, ("local", "dask"))
     force = _args.flag("force", force)
     progress = _args.callback("progress", progress)
-    points = spec["x"][3] * spec["y"][3]
-    if backend == "local":
-        if client is not None:
-            raise ValueError('client has no effect with backend "local": pass backend="dask" to use it')
-        _args.returns_budget("x[3] × y[3]", points, _returns_of(spec), _args.MAX_RETURNS_ONE_MACHINE, "on one machine")
-        total = _check_map(spec, force)
-        started = time.perf_counter()
-        callback = None if progress is None else (lambda done: progress(done, total))
-        parts = [_arrays(_native.regime_map(spec, force, callback))]
-    else:
-        if force:
-            raise ValueError('force has no effect with backend "dask": the point limit is for one machine only')
-        from distributed import Client
-
-        if not isinstance(client, Client):
-            raise _args.wrong_type("client", 'a distributed.Client with backend "dask"', client)
-        _args.returns_budget("x[3] × y[3]", points, _returns_of(spec), _args.MAX_RETURNS_CLUSTER, "on a cluster")
-        # A cluster is not one machine: the point limit applies to the local backend only.
-        total = _check_map(spec, True)
-        started = time.perf_counter()
-        parts = _dask_parts(spec, client, total, progress)
-    return _assemble(spec, parts, backend, time.perf_counter() - started)
+    parts, seconds = _run_backend(spec, backend, force, progress, client, _check_map, _native.regime_map)
+    return _assemble(spec, parts, backend, seconds)
 
 
 
@@ -614,8 +592,6 @@ def si_regime_map(
     domain, an initial state in the file, a grid too large without ``force``) raises
     ``ValueError`` naming the axis, the quantity, its value and unit, before any point is
     simulated."""
-    import time
-
     from ._si import SiValve
 
     valve = _args.instance("valve", valve, SiValve, optional=False)
@@ -623,15 +599,28 @@ def si_regime_map(
     backend = _args.text("backend", backend, ("local", "dask"))
     force = _args.flag("force", force)
     progress = _args.callback("progress", progress)
+    parts, seconds = _run_backend(
+        spec, backend, force, progress, client, _check_si_map, _native.si_regime_map,
+        (si_regime_chunk, "relief-valve-si-regimes"),
+    )
+    return _assemble(spec, parts, backend, seconds, SiRegimeMap, _native.si_regime_map_axes)
+
+
+def _run_backend(spec, backend, force, progress, client, check, native_map, dask_chunk=()):
+    """The points of a checked map on ``backend``: (parts, seconds). ``check(spec, force)``
+    counts the points (refusing bad input), ``native_map`` runs them all locally, and
+    ``dask_chunk`` names the chunk function and key prefix of the Dask tasks."""
+    import time
+
     points = spec["x"][3] * spec["y"][3]
     if backend == "local":
         if client is not None:
             raise ValueError('client has no effect with backend "local": pass backend="dask" to use it')
         _args.returns_budget("x[3] × y[3]", points, _returns_of(spec), _args.MAX_RETURNS_ONE_MACHINE, "on one machine")
-        total = _check_si_map(spec, force)
+        total = check(spec, force)
         started = time.perf_counter()
         callback = None if progress is None else (lambda done: progress(done, total))
-        parts = [_arrays(_native.si_regime_map(spec, force, callback))]
+        parts = [_arrays(native_map(spec, force, callback))]
     else:
         if force:
             raise ValueError('force has no effect with backend "dask": the point limit is for one machine only')
@@ -640,7 +629,8 @@ def si_regime_map(
         if not isinstance(client, Client):
             raise _args.wrong_type("client", 'a distributed.Client with backend "dask"', client)
         _args.returns_budget("x[3] × y[3]", points, _returns_of(spec), _args.MAX_RETURNS_CLUSTER, "on a cluster")
-        total = _check_si_map(spec, True)
+        # A cluster is not one machine: the point limit applies to the local backend only.
+        total = check(spec, True)
         started = time.perf_counter()
-        parts = _dask_parts(spec, client, total, progress, si_regime_chunk, "relief-valve-si-regimes")
-    return _assemble(spec, parts, backend, time.perf_counter() - started, SiRegimeMap, _native.si_regime_map_axes)
+        parts = _dask_parts(spec, client, total, progress, *dask_chunk)
+    return parts, time.perf_counter() - started
