@@ -23,9 +23,10 @@ VR = {"time": 0, "kappa": 1, "beta": 2, "delta": 3, "r": 4, "bypass_tolerance": 
       "der(pressure)": 14, "valve_flow": 15, "impact_indicator": 20, "release_indicator": 21,
       # A real valve (hydraulics.md §6): the lift stop, the effective-area and discharge factors.
       "y1_max": 31, "r_s": 32, "a1": 33, "a2": 34, "a3": 35, "f_max": 37, "c1": 38, "c2": 39}
-VR_INT = {"mode": 16, "impact_count": 17, "bypass_count": 18, "release_count": 19,
-          "lift_stop": 30, "area_capped": 36,
-          "stop_impact_count": 40, "stop_bypass_count": 41, "stop_release_count": 42}
+VR_INT = {"mode": 16, "impact_count": 17, "bypass_count": 18, "release_count": 19}
+# The real valve's switches (Enumerations) and stop counters, kept apart: state_bytes packs VR_INT.
+VR_STOP_INT = {"lift_stop": 30, "area_capped": 36,
+               "stop_impact_count": 40, "stop_bypass_count": 41, "stop_release_count": 42}
 
 OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
 ME, CS = 0, 1

@@ -7,7 +7,7 @@ import zipfile
 
 from fmpy.validation import validate_fmu
 
-from fmu import FMU, ROOT, SIGNATURES, VR, VR_INT, run_isolated, value_references
+from fmu import FMU, ROOT, SIGNATURES, VR, VR_INT, VR_STOP_INT, run_isolated, value_references
 
 
 def test_fmpy_validate_finds_no_problems():
@@ -30,7 +30,7 @@ def test_exports_all_44_functions_and_no_other_fmi_symbol(tmp_path):
 
 def test_the_tests_use_the_value_references_of_the_model_description():
     declared = value_references()
-    assert {**VR, **VR_INT} == declared
+    assert {**VR, **VR_INT, **VR_STOP_INT} == declared
 
 
 def test_the_packaged_model_description_is_the_checked_in_one():
